@@ -1,0 +1,147 @@
+//! Triangle meshes with optional per-vertex shading normals and texture coordinates.
+
+use super::{Aabb, SurfacePoint, Transform};
+use crate::sampling::{uniform_triangle, Distribution1D};
+use glam::{Vec2, Vec3};
+
+/// Why a mesh is unusable.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MeshError {
+    /// A face refers to a vertex that does not exist.
+    #[error("face {face} refers to vertex {index}, but the mesh has {count} vertices")]
+    IndexOutOfRange { face: usize, index: u32, count: usize },
+    /// A vertex position is NaN or infinite.
+    #[error("vertex {0} has a non-finite position")]
+    NonFinitePosition(usize),
+    /// Normal / uv arrays must match the vertex count.
+    #[error("{what} has {found} entries for {count} vertices")]
+    AttributeCount { what: &'static str, found: usize, count: usize },
+}
+
+/// A triangle mesh in world space.
+#[derive(Clone, Debug)]
+pub struct TriangleMesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex shading normals (empty: flat shading with the face normal).
+    pub normals: Vec<Vec3>,
+    /// Per-vertex texture coordinates (empty: barycentric (b1, b2) as uv, as Mitsuba).
+    pub uvs: Vec<Vec2>,
+    /// Vertex indices of each triangle.
+    pub indices: Vec<[u32; 3]>,
+    /// Face and shading normals are negated.
+    pub flip_normals: bool,
+    area_distribution: Option<Distribution1D>,
+    total_area: f32,
+}
+
+impl TriangleMesh {
+    /// Validates and transforms a mesh into world space. Normals are transformed by the
+    /// inverse transpose and renormalised.
+    pub fn new(
+        positions: Vec<Vec3>,
+        normals: Vec<Vec3>,
+        uvs: Vec<Vec2>,
+        indices: Vec<[u32; 3]>,
+        to_world: &Transform,
+        flip_normals: bool,
+    ) -> Result<Self, MeshError> {
+        let count = positions.len();
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinitePosition(i));
+        }
+        for (what, found) in [("normal list", normals.len()), ("uv list", uvs.len())] {
+            if found != 0 && found != count {
+                return Err(MeshError::AttributeCount { what, found, count });
+            }
+        }
+        for (face, tri) in indices.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&i| i as usize >= count) {
+                return Err(MeshError::IndexOutOfRange { face, index, count });
+            }
+        }
+        let identity = *to_world == Transform::default();
+        let positions = if identity { positions } else { positions.into_iter().map(|p| to_world.point(p)).collect() };
+        let normals = if identity {
+            normals
+        } else {
+            normals.into_iter().map(|n| to_world.normal(n).normalize_or_zero()).collect()
+        };
+        let mut mesh = Self { positions, normals, uvs, indices, flip_normals, area_distribution: None, total_area: 0.0 };
+        mesh.total_area = (0..mesh.indices.len()).map(|i| mesh.triangle_area(i)).sum();
+        Ok(mesh)
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// The three vertex positions of triangle `i`.
+    #[inline]
+    pub fn triangle(&self, i: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.indices[i];
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+    }
+
+    /// Area of triangle `i`.
+    pub fn triangle_area(&self, i: usize) -> f32 {
+        let [a, b, c] = self.triangle(i);
+        0.5 * (b - a).cross(c - a).length()
+    }
+
+    /// Bounds of triangle `i`.
+    pub fn triangle_bounds(&self, i: usize) -> Aabb {
+        let [a, b, c] = self.triangle(i);
+        let mut bb = Aabb::from_point(a);
+        bb.grow(b);
+        bb.grow(c);
+        bb
+    }
+
+    /// Total surface area.
+    pub fn area(&self) -> f32 {
+        self.total_area
+    }
+
+    /// Prepares area sampling (a distribution over triangle areas); called for emitters.
+    pub fn prepare_sampling(&mut self) {
+        if self.area_distribution.is_none() {
+            let areas: Vec<f32> = (0..self.indices.len()).map(|i| self.triangle_area(i)).collect();
+            self.area_distribution = Some(Distribution1D::new(&areas));
+        }
+    }
+
+    /// Surface data at barycentric coordinates `b` of triangle `i`.
+    pub fn surface_point(&self, i: usize, b: [f32; 3]) -> SurfacePoint {
+        let [ia, ib, ic] = self.indices[i].map(|v| v as usize);
+        let (pa, pb, pc) = (self.positions[ia], self.positions[ib], self.positions[ic]);
+        let p = b[0] * pa + b[1] * pb + b[2] * pc;
+        let mut n = (pb - pa).cross(pc - pa).normalize_or(Vec3::Z);
+        let mut ns = if self.normals.is_empty() {
+            n
+        } else {
+            let s = b[0] * self.normals[ia] + b[1] * self.normals[ib] + b[2] * self.normals[ic];
+            s.try_normalize().unwrap_or(n)
+        };
+        if self.flip_normals {
+            n = -n;
+            ns = -ns;
+        }
+        let uv = if self.uvs.is_empty() {
+            Vec2::new(b[1], b[2])
+        } else {
+            b[0] * self.uvs[ia] + b[1] * self.uvs[ib] + b[2] * self.uvs[ic]
+        };
+        SurfacePoint { p, n, ns, uv }
+    }
+
+    /// A point uniformly distributed over the mesh's area (pdf 1/area): a triangle chosen in
+    /// proportion to its area, then a uniform point on it (the lecture, slide 5).
+    /// [`Self::prepare_sampling`] must have been called.
+    pub fn sample_area(&self, u: Vec2) -> SurfacePoint {
+        let dist = self.area_distribution.as_ref().expect("prepare_sampling before sampling a mesh");
+        let (i, _, u_rest) = dist.sample_discrete_remapped(u.x);
+        self.surface_point(i, uniform_triangle(Vec2::new(u_rest, u.y)))
+    }
+}

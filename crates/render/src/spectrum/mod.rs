@@ -1,0 +1,15 @@
+//! Spectra: sampled wavelengths, sampled spectral values, spectral distributions and colour.
+//!
+//! Each camera path carries [`N_WAVELENGTHS`] wavelengths (hero-wavelength sampling, Wilkie et
+//! al. 2014): the first is the hero, the others are rotations of it over the visible range,
+//! each importance-sampled by the visible-range pdf of pbrt-v4 / Mitsuba 3.
+
+pub mod cie;
+pub mod color;
+pub mod rgb2spec;
+mod sampled;
+mod spectra;
+
+pub use cie::{CIE_Y_INTEGRAL, LAMBDA_MAX, LAMBDA_MIN};
+pub use sampled::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+pub use spectra::{blackbody, PiecewiseLinear, Spectrum, SpectrumError};

@@ -1,0 +1,352 @@
+//! Spectral distributions: functions of wavelength that materials and lights are made of.
+
+use super::cie::{d65, LAMBDA_MAX, LAMBDA_MIN};
+use super::rgb2spec::{sigmoid_polynomial, RgbToSpectrumTable};
+use super::sampled::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+
+/// Why a spectrum could not be built.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SpectrumError {
+    /// A table needs at least one wavelength and matching value count.
+    #[error("a spectrum table needs matching, non-empty wavelength and value lists")]
+    EmptyTable,
+    /// Wavelengths must increase strictly.
+    #[error("spectrum wavelengths must increase strictly (found {0} nm after {1} nm)")]
+    NotIncreasing(f32, f32),
+    /// A value is NaN or infinite.
+    #[error("spectrum value {0} is not a finite number")]
+    NotFinite(f32),
+    /// A bounded quantity (reflectance) outside [0, 1].
+    #[error("RGB reflectance ({0}, {1}, {2}) must lie in [0, 1]")]
+    ReflectanceOutOfRange(f32, f32, f32),
+    /// A negative value where only non-negative ones make sense.
+    #[error("value {0} must not be negative")]
+    Negative(f32),
+}
+
+/// A piecewise-linear spectrum given at increasing wavelengths, zero outside its first and
+/// last wavelength (Mitsuba 3's `irregular` spectrum and `λ:v` lists).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PiecewiseLinear {
+    lambda: Vec<f32>,
+    values: Vec<f32>,
+}
+
+impl PiecewiseLinear {
+    /// A table of `values` at wavelengths `lambda` (nm, strictly increasing).
+    pub fn new(lambda: Vec<f32>, values: Vec<f32>) -> Result<Self, SpectrumError> {
+        if lambda.is_empty() || lambda.len() != values.len() {
+            return Err(SpectrumError::EmptyTable);
+        }
+        for w in lambda.windows(2) {
+            if w[1] <= w[0] {
+                return Err(SpectrumError::NotIncreasing(w[1], w[0]));
+            }
+        }
+        if let Some(&v) = values.iter().chain(&lambda).find(|v| !v.is_finite()) {
+            return Err(SpectrumError::NotFinite(v));
+        }
+        Ok(Self { lambda, values })
+    }
+    /// The wavelengths in nm.
+    pub fn wavelengths(&self) -> &[f32] {
+        &self.lambda
+    }
+    /// The values at [`Self::wavelengths`].
+    pub fn values(&self) -> &[f32] {
+        &self.values
+    }
+    /// Value at `lambda` nm.
+    #[inline]
+    pub fn eval(&self, lambda: f32) -> f32 {
+        let n = self.lambda.len();
+        if n == 1 {
+            return if lambda == self.lambda[0] { self.values[0] } else { 0.0 };
+        }
+        if lambda < self.lambda[0] || lambda > self.lambda[n - 1] {
+            return 0.0;
+        }
+        let i = self.lambda.partition_point(|&l| l <= lambda).clamp(1, n - 1) - 1;
+        let t = (lambda - self.lambda[i]) / (self.lambda[i + 1] - self.lambda[i]);
+        self.values[i] * (1.0 - t) + self.values[i + 1] * t
+    }
+    /// Largest value in the table.
+    pub fn max_value(&self) -> f32 {
+        self.values.iter().copied().fold(f32::NEG_INFINITY, f32::max)
+    }
+}
+
+/// Spectral radiance of a black body (Planck's law) at `lambda` nm and temperature `t` K,
+/// in W·m⁻²·sr⁻¹·nm⁻¹.
+#[inline]
+pub fn blackbody(lambda: f32, t: f32) -> f32 {
+    if t <= 0.0 {
+        return 0.0;
+    }
+    const C: f64 = 299_792_458.0; // speed of light, m/s
+    const H: f64 = 6.626_070_15e-34; // Planck constant, J·s
+    const KB: f64 = 1.380_649e-23; // Boltzmann constant, J/K
+    let l = lambda as f64 * 1e-9;
+    // Planck 1901: B(λ, T) = 2hc² / λ⁵ / (exp(hc / (λ k T)) − 1), per metre; ×1e-9 per nm.
+    let b = 2.0 * H * C * C / (l.powi(5) * ((H * C / (l * KB * t as f64)).exp_m1()));
+    (b * 1e-9) as f32
+}
+
+/// A spectral distribution: what a reflectance, an index, an emission or a coefficient is.
+///
+/// RGB values become spectra by the Jakob–Hanika (2019) sigmoid-polynomial upsampling, in the
+/// three ways Mitsuba 3 and pbrt-v4 use it: bounded (reflectances in [0, 1]), unbounded (any
+/// non-negative value, e.g. a scattering coefficient) and illuminant (unbounded times D65, so
+/// that an RGB emitter lands on the film as that RGB).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Spectrum {
+    /// The same value at every wavelength.
+    Constant(f32),
+    /// A piecewise-linear table, zero outside its range.
+    Table(PiecewiseLinear),
+    /// Planck's law at `temperature` K times `scale`, zero outside 360–830 nm (as Mitsuba 3).
+    Blackbody { temperature: f32, scale: f32 },
+    /// CIE D65 normalised to luminance 1, times `scale` (a plain number on an emitter).
+    D65 { scale: f32 },
+    /// A bounded RGB reflectance: S(c₀λ² + c₁λ + c₂).
+    RgbAlbedo { coeffs: [f32; 3] },
+    /// An unbounded RGB value: `scale` · S(c₀λ² + c₁λ + c₂).
+    RgbUnbounded { coeffs: [f32; 3], scale: f32 },
+    /// An RGB illuminant: `scale` · S(c₀λ² + c₁λ + c₂) · D65(λ).
+    RgbIlluminant { coeffs: [f32; 3], scale: f32 },
+}
+
+fn check_rgb(rgb: [f32; 3]) -> Result<(), SpectrumError> {
+    for &c in &rgb {
+        if !c.is_finite() {
+            return Err(SpectrumError::NotFinite(c));
+        }
+        if c < 0.0 {
+            return Err(SpectrumError::Negative(c));
+        }
+    }
+    Ok(())
+}
+
+/// Splits an unbounded colour into a scale and a colour with maximum ½, as Mitsuba 3 does, so
+/// that the fit stays away from the saturated edges of the table.
+fn unbounded_coeffs(rgb: [f32; 3]) -> ([f32; 3], f32) {
+    let m = rgb[0].max(rgb[1]).max(rgb[2]);
+    let scale = 2.0 * m;
+    let c = if scale > 0.0 { rgb.map(|v| v / scale) } else { [0.0; 3] };
+    (RgbToSpectrumTable::srgb().coefficients(c), scale)
+}
+
+impl Spectrum {
+    /// A bounded RGB reflectance (each component in [0, 1]).
+    pub fn rgb_albedo(rgb: [f32; 3]) -> Result<Self, SpectrumError> {
+        check_rgb(rgb)?;
+        if rgb.iter().any(|&c| c > 1.0) {
+            return Err(SpectrumError::ReflectanceOutOfRange(rgb[0], rgb[1], rgb[2]));
+        }
+        Ok(Spectrum::RgbAlbedo { coeffs: RgbToSpectrumTable::srgb().coefficients(rgb) })
+    }
+    /// An unbounded, non-negative RGB quantity.
+    pub fn rgb_unbounded(rgb: [f32; 3]) -> Result<Self, SpectrumError> {
+        check_rgb(rgb)?;
+        let (coeffs, scale) = unbounded_coeffs(rgb);
+        Ok(Spectrum::RgbUnbounded { coeffs, scale })
+    }
+    /// An RGB emission (times D65).
+    pub fn rgb_illuminant(rgb: [f32; 3]) -> Result<Self, SpectrumError> {
+        check_rgb(rgb)?;
+        let (coeffs, scale) = unbounded_coeffs(rgb);
+        Ok(Spectrum::RgbIlluminant { coeffs, scale })
+    }
+
+    /// Value at one wavelength (nm).
+    #[inline]
+    pub fn eval(&self, lambda: f32) -> f32 {
+        match self {
+            Spectrum::Constant(v) => *v,
+            Spectrum::Table(t) => t.eval(lambda),
+            Spectrum::Blackbody { temperature, scale } => {
+                if (LAMBDA_MIN..=LAMBDA_MAX).contains(&lambda) {
+                    scale * blackbody(lambda, *temperature)
+                } else {
+                    0.0
+                }
+            }
+            Spectrum::D65 { scale } => scale * d65(lambda),
+            Spectrum::RgbAlbedo { coeffs } => sigmoid_polynomial(*coeffs, lambda),
+            Spectrum::RgbUnbounded { coeffs, scale } => scale * sigmoid_polynomial(*coeffs, lambda),
+            Spectrum::RgbIlluminant { coeffs, scale } => {
+                scale * sigmoid_polynomial(*coeffs, lambda) * d65(lambda)
+            }
+        }
+    }
+
+    /// Values at the wavelengths of a path.
+    #[inline]
+    pub fn sample(&self, wl: &SampledWavelengths) -> SampledSpectrum {
+        match self {
+            Spectrum::Constant(v) => SampledSpectrum::splat(*v),
+            _ => SampledSpectrum(std::array::from_fn::<f32, N_WAVELENGTHS, _>(|i| {
+                self.eval(wl.lambda[i])
+            })),
+        }
+    }
+
+    /// True when the spectrum is 0 everywhere it can be evaluated.
+    pub fn is_zero(&self) -> bool {
+        match self {
+            Spectrum::Constant(v) => *v == 0.0,
+            Spectrum::Table(t) => t.values().iter().all(|&v| v == 0.0),
+            Spectrum::Blackbody { scale, .. } | Spectrum::D65 { scale } => *scale == 0.0,
+            Spectrum::RgbUnbounded { scale, .. } | Spectrum::RgbIlluminant { scale, .. } => {
+                *scale == 0.0
+            }
+            Spectrum::RgbAlbedo { .. } => false,
+        }
+    }
+
+    /// An upper bound of the value over 360–830 nm (exact for constants and tables).
+    pub fn max_value(&self) -> f32 {
+        match self {
+            Spectrum::Constant(v) => *v,
+            Spectrum::Table(t) => t.max_value(),
+            _ => (0..=470).map(|i| self.eval(LAMBDA_MIN + i as f32)).fold(0.0, f32::max),
+        }
+    }
+
+    /// Luminance-weighted mean over the visible range, ∫ s ȳ dλ / ∫ ȳ dλ: the scalar "power"
+    /// used to choose between lights.
+    pub fn luminance_mean(&self) -> f32 {
+        super::cie::spectrum_to_xyz(|l| self.eval(l))[1]
+    }
+
+    /// Mean value over 360–830 nm (1 nm steps).
+    pub fn mean(&self) -> f32 {
+        let n = (LAMBDA_MAX - LAMBDA_MIN) as usize + 1;
+        (0..n).map(|i| self.eval(LAMBDA_MIN + i as f32) as f64).sum::<f64>() as f32 / n as f32
+    }
+
+    /// Multiplies the spectrum by a constant.
+    pub fn scaled(self, k: f32) -> Spectrum {
+        match self {
+            Spectrum::Constant(v) => Spectrum::Constant(v * k),
+            Spectrum::Table(t) => {
+                let values = t.values.iter().map(|v| v * k).collect();
+                Spectrum::Table(PiecewiseLinear { lambda: t.lambda, values })
+            }
+            Spectrum::Blackbody { temperature, scale } => {
+                Spectrum::Blackbody { temperature, scale: scale * k }
+            }
+            Spectrum::D65 { scale } => Spectrum::D65 { scale: scale * k },
+            Spectrum::RgbAlbedo { coeffs } => Spectrum::RgbUnbounded { coeffs, scale: k },
+            Spectrum::RgbUnbounded { coeffs, scale } => {
+                Spectrum::RgbUnbounded { coeffs, scale: scale * k }
+            }
+            Spectrum::RgbIlluminant { coeffs, scale } => {
+                Spectrum::RgbIlluminant { coeffs, scale: scale * k }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::cie::spectrum_to_xyz;
+    use super::super::color::xyz_to_linear_srgb;
+    use super::*;
+
+    #[test]
+    fn table_is_zero_outside_and_linear_inside() {
+        let t = PiecewiseLinear::new(vec![400.0, 500.0, 600.0], vec![1.0, 3.0, 2.0]).unwrap();
+        assert_eq!(t.eval(399.9), 0.0);
+        assert_eq!(t.eval(600.1), 0.0);
+        assert_eq!(t.eval(400.0), 1.0);
+        assert_eq!(t.eval(600.0), 2.0);
+        assert!((t.eval(450.0) - 2.0).abs() < 1e-6);
+        assert!((t.eval(575.0) - 2.25).abs() < 1e-6);
+    }
+
+    #[test]
+    fn table_rejects_bad_input() {
+        assert_eq!(PiecewiseLinear::new(vec![], vec![]), Err(SpectrumError::EmptyTable));
+        assert!(matches!(
+            PiecewiseLinear::new(vec![500.0, 400.0], vec![1.0, 1.0]),
+            Err(SpectrumError::NotIncreasing(..))
+        ));
+        assert!(matches!(
+            PiecewiseLinear::new(vec![400.0, 500.0], vec![1.0, f32::NAN]),
+            Err(SpectrumError::NotFinite(_))
+        ));
+        assert!(Spectrum::rgb_albedo([1.5, 0.0, 0.0]).is_err());
+        assert!(Spectrum::rgb_illuminant([-1.0, 0.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn planck_values() {
+        // Planck's law at 500 nm and 5000 K: 1.2107e13 W·m⁻³·sr⁻¹ (hand computation).
+        let b = blackbody(500.0, 5000.0);
+        assert!((b / 1.2107e4 - 1.0).abs() < 1e-3, "{b}");
+        // Wien's displacement law: peak at b/T with b = 2.897771955e-3 m·K.
+        let t = 6000.0;
+        let peak = (300..1000)
+            .map(|l| (l as f32, blackbody(l as f32, t)))
+            .fold((0.0, 0.0), |a, x| if x.1 > a.1 { x } else { a })
+            .0;
+        assert!((peak - 2.897_772e6 / t).abs() <= 1.0, "peak {peak}");
+    }
+
+    /// A blackbody's chromaticity lies on Planck's locus: compare with the CIE 1960 (u, v) of
+    /// Krystek's (1985) rational approximation of the locus (accurate to ~1e-4 over 1000–15000 K).
+    #[test]
+    fn blackbody_chromaticity_on_planck_locus() {
+        for t in [2000.0f32, 3000.0, 4000.0, 5500.0, 6500.0, 10000.0] {
+            let s = Spectrum::Blackbody { temperature: t, scale: 1.0 };
+            let xyz = spectrum_to_xyz(|l| s.eval(l));
+            let d = xyz[0] + 15.0 * xyz[1] + 3.0 * xyz[2];
+            let (u, v) = (4.0 * xyz[0] / d, 6.0 * xyz[1] / d);
+            let t = t as f64;
+            // Krystek 1985, "An algorithm to calculate correlated colour temperature", eq. 1.
+            let uk = (0.860117757 + 1.54118254e-4 * t + 1.28641212e-7 * t * t)
+                / (1.0 + 8.42420235e-4 * t + 7.08145163e-7 * t * t);
+            let vk = (0.317398726 + 4.22806245e-5 * t + 4.20481691e-8 * t * t)
+                / (1.0 - 2.89741816e-5 * t + 1.61456053e-7 * t * t);
+            assert!(
+                (u as f64 - uk).abs() < 2e-4 && (v as f64 - vk).abs() < 2e-4,
+                "T = {t}: (u, v) = ({u}, {v}), locus ({uk}, {vk})"
+            );
+        }
+    }
+
+    #[test]
+    fn rgb_illuminant_lands_as_its_rgb() {
+        for rgb in [[1.0, 1.0, 1.0], [0.8, 0.2, 0.1], [2.0, 5.0, 0.5], [0.0, 0.0, 3.0]] {
+            let s = Spectrum::rgb_illuminant(rgb).unwrap();
+            let out = xyz_to_linear_srgb(spectrum_to_xyz(|l| s.eval(l)));
+            for k in 0..3 {
+                let tol = 2e-3 * rgb[0].max(rgb[1]).max(rgb[2]);
+                assert!((out[k] - rgb[k]).abs() < tol, "{rgb:?} → {out:?}");
+            }
+        }
+    }
+
+    /// Round trip of bounded RGB reflectances: upsampled, lit by D65, integrated against the
+    /// CMFs, back in sRGB within 1e-3 (issue 2's acceptance check).
+    #[test]
+    fn rgb_reflectance_round_trip() {
+        let mut worst = 0.0f32;
+        let steps = 8;
+        for i in 0..=steps {
+            for j in 0..=steps {
+                for k in 0..=steps {
+                    let rgb = [i, j, k].map(|v| v as f32 / steps as f32);
+                    let s = Spectrum::rgb_albedo(rgb).unwrap();
+                    let out = xyz_to_linear_srgb(spectrum_to_xyz(|l| s.eval(l) * d65(l)));
+                    for c in 0..3 {
+                        worst = worst.max((out[c] - rgb[c]).abs());
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-3, "worst round-trip error {worst}");
+    }
+}
