@@ -1,11 +1,18 @@
 //! turbid-render: spectral light transport.
 //!
-//! A general spectral Monte Carlo engine: spectra and colour ([`spectrum`]), geometry and the
-//! BVH ([`geometry`]), cameras ([`camera`]), BSDFs ([`bsdf`]), lights ([`light`]), samplers
-//! ([`sampler`]), integrators ([`integrator`]) and the film ([`film`]). It knows nothing of scene
-//! files, water or waves: `turbid-scene` builds a [`Scene`] from those.
+//! Data flows one way: a [`scene::Scene`] and [`render::RenderSettings`] go into
+//! [`render::render`], which runs an [`integrator::Integrator`] over the image in parallel
+//! and returns a [`film::Film`] of linear sRGB.
 
+pub mod bsdf;
+pub mod camera;
+pub mod film;
 pub mod geometry;
+pub mod integrator;
+pub mod light;
+pub mod render;
 pub mod sampler;
 pub mod sampling;
+pub mod scene;
+pub mod shape;
 pub mod spectrum;

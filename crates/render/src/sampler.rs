@@ -39,7 +39,10 @@ const PCG_MULT: u64 = 0x5851_f42d_4c95_7f2d;
 impl Pcg32 {
     /// A generator on stream `seq` starting from `seed`.
     pub fn new(seed: u64, seq: u64) -> Self {
-        let mut r = Self { state: 0, inc: (seq << 1) | 1 };
+        let mut r = Self {
+            state: 0,
+            inc: (seq << 1) | 1,
+        };
         r.next_u32();
         r.state = r.state.wrapping_add(seed);
         r.next_u32();
@@ -91,12 +94,16 @@ pub struct IndependentSampler {
 impl IndependentSampler {
     /// A sampler for the scene's `seed`.
     pub fn new(seed: u64) -> Self {
-        Self { seed, rng: Pcg32::new(0, 0) }
+        Self {
+            seed,
+            rng: Pcg32::new(0, 0),
+        }
     }
     fn start(&mut self, pixel: UVec2, index: u32, dim: u32) {
         let key = hash(&[pixel.x as u64, pixel.y as u64, self.seed]);
         self.rng = Pcg32::new(mix_bits(key ^ 0x5bd1_e995), key);
-        self.rng.advance(index as u64 * DIMENSIONS_PER_SAMPLE + dim as u64);
+        self.rng
+            .advance(index as u64 * DIMENSIONS_PER_SAMPLE + dim as u64);
     }
 }
 
@@ -166,10 +173,30 @@ fn morton2(x: u32, y: u32) -> u64 {
 
 /// All 24 permutations of four base-4 digits.
 const PERMUTATIONS: [[u8; 4]; 24] = [
-    [0, 1, 2, 3], [0, 1, 3, 2], [0, 2, 1, 3], [0, 2, 3, 1], [0, 3, 2, 1], [0, 3, 1, 2],
-    [1, 0, 2, 3], [1, 0, 3, 2], [1, 2, 0, 3], [1, 2, 3, 0], [1, 3, 2, 0], [1, 3, 0, 2],
-    [2, 1, 0, 3], [2, 1, 3, 0], [2, 0, 1, 3], [2, 0, 3, 1], [2, 3, 0, 1], [2, 3, 1, 0],
-    [3, 1, 2, 0], [3, 1, 0, 2], [3, 2, 1, 0], [3, 2, 0, 1], [3, 0, 2, 1], [3, 0, 1, 2],
+    [0, 1, 2, 3],
+    [0, 1, 3, 2],
+    [0, 2, 1, 3],
+    [0, 2, 3, 1],
+    [0, 3, 2, 1],
+    [0, 3, 1, 2],
+    [1, 0, 2, 3],
+    [1, 0, 3, 2],
+    [1, 2, 0, 3],
+    [1, 2, 3, 0],
+    [1, 3, 2, 0],
+    [1, 3, 0, 2],
+    [2, 1, 0, 3],
+    [2, 1, 3, 0],
+    [2, 0, 1, 3],
+    [2, 0, 3, 1],
+    [2, 3, 0, 1],
+    [2, 3, 1, 0],
+    [3, 1, 2, 0],
+    [3, 1, 0, 2],
+    [3, 2, 1, 0],
+    [3, 2, 0, 1],
+    [3, 0, 2, 1],
+    [3, 0, 1, 2],
 ];
 
 /// Owen-scrambled Sobol points distributed over pixels in Morton order with randomly permuted
@@ -193,7 +220,12 @@ impl ZSobolSampler {
         let res = resolution.x.max(resolution.y).max(1).next_power_of_two();
         let log4_res = res.trailing_zeros().div_ceil(2);
         let n_base4_digits = log4_res + log2_spp.div_ceil(2);
-        Self { seed, log2_spp, n_base4_digits, morton_index: 0 }
+        Self {
+            seed,
+            log2_spp,
+            n_base4_digits,
+            morton_index: 0,
+        }
     }
 
     fn start(&mut self, pixel: UVec2, index: u32) {

@@ -102,7 +102,9 @@ impl Distribution1D {
         let func: Vec<f32> = if func.is_empty() {
             vec![1.0]
         } else {
-            func.iter().map(|&v| if v.is_finite() && v > 0.0 { v } else { 0.0 }).collect()
+            func.iter()
+                .map(|&v| if v.is_finite() && v > 0.0 { v } else { 0.0 })
+                .collect()
         };
         let mut cdf = vec![0.0f32; n + 1];
         let mut acc = 0.0f64;
@@ -121,7 +123,11 @@ impl Distribution1D {
             }
         }
         cdf[n] = 1.0;
-        Self { func, cdf, integral }
+        Self {
+            func,
+            cdf,
+            integral,
+        }
     }
     /// Number of cells.
     pub fn len(&self) -> usize {
@@ -141,7 +147,11 @@ impl Distribution1D {
         let n = self.func.len();
         let i = (self.cdf.partition_point(|&c| c <= u).max(1) - 1).min(n - 1);
         let width = self.cdf[i + 1] - self.cdf[i];
-        let du = if width > 0.0 { (u - self.cdf[i]) / width } else { 0.5 };
+        let du = if width > 0.0 {
+            (u - self.cdf[i]) / width
+        } else {
+            0.5
+        };
         let x = ((i as f32 + du.clamp(0.0, 1.0)) / n as f32).min(1.0 - f32::EPSILON / 2.0);
         (x, self.pdf_cell(i), i)
     }
@@ -157,7 +167,11 @@ impl Distribution1D {
     #[inline]
     pub fn sample_discrete_remapped(&self, u: f32) -> (usize, f32, f32) {
         let (i, pmf) = self.sample_discrete(u);
-        let rest = if pmf > 0.0 { ((u - self.cdf[i]) / pmf).clamp(0.0, crate::sampler::ONE_MINUS_EPSILON) } else { 0.5 };
+        let rest = if pmf > 0.0 {
+            ((u - self.cdf[i]) / pmf).clamp(0.0, crate::sampler::ONE_MINUS_EPSILON)
+        } else {
+            0.5
+        };
         (i, pmf, rest)
     }
     /// Probability of cell `i` in [`Self::sample_discrete`].
@@ -187,10 +201,14 @@ pub struct Distribution2D {
 impl Distribution2D {
     /// `func` is row-major with `nu` columns and `nv` rows.
     pub fn new(func: &[f32], nu: usize, nv: usize) -> Self {
-        let conditional: Vec<_> =
-            (0..nv).map(|v| Distribution1D::new(&func[v * nu..(v + 1) * nu])).collect();
+        let conditional: Vec<_> = (0..nv)
+            .map(|v| Distribution1D::new(&func[v * nu..(v + 1) * nu]))
+            .collect();
         let marg: Vec<f32> = conditional.iter().map(|c| c.integral()).collect();
-        Self { conditional, marginal: Distribution1D::new(&marg) }
+        Self {
+            conditional,
+            marginal: Distribution1D::new(&marg),
+        }
     }
     /// Samples (u, v) ∈ [0, 1)²; returns the point and its density.
     #[inline]
@@ -251,7 +269,8 @@ pub(crate) mod tests {
             for i in 0..sub {
                 for j in 0..sub {
                     let z = 1.0 - 2.0 * (t as f64 + (i as f64 + 0.5) / sub as f64) / nt as f64;
-                    let phi = 2.0 * PI as f64 * (p as f64 + (j as f64 + 0.5) / sub as f64) / np as f64;
+                    let phi =
+                        2.0 * PI as f64 * (p as f64 + (j as f64 + 0.5) / sub as f64) / np as f64;
                     let r = (1.0 - z * z).max(0.0).sqrt();
                     let v = f64::from(pdf(Vec3::new(
                         (r * phi.cos()) as f32,
@@ -321,7 +340,10 @@ pub(crate) mod tests {
     pub fn assert_chi2(sample: impl Fn(Vec2) -> Option<Vec3>, pdf: impl Fn(Vec3) -> f32) {
         let (chi2, dof) = chi2_sphere(sample, pdf, 1_000_000, 1);
         let thr = chi2_threshold(dof);
-        assert!(chi2 < thr, "χ² = {chi2:.1} with {dof} dof (threshold {thr:.1})");
+        assert!(
+            chi2 < thr,
+            "χ² = {chi2:.1} with {dof} dof (threshold {thr:.1})"
+        );
     }
 
     /// ∫ pdf dω over the sphere, by a fine midpoint rule.
@@ -341,7 +363,10 @@ pub(crate) mod tests {
 
     #[test]
     fn cosine_hemisphere_chi2_and_normalisation() {
-        assert_chi2(|u| Some(cosine_hemisphere(u)), |d| cosine_hemisphere_pdf(d.z));
+        assert_chi2(
+            |u| Some(cosine_hemisphere(u)),
+            |d| cosine_hemisphere_pdf(d.z),
+        );
         let i = integrate_sphere(|d| cosine_hemisphere_pdf(d.z));
         assert!((i - 1.0).abs() < 1e-3, "{i}");
     }
@@ -354,7 +379,13 @@ pub(crate) mod tests {
     #[test]
     fn uniform_cone_chi2_and_normalisation() {
         for cos_max in [0.875f32, 0.5, -0.5] {
-            let pdf = move |d: Vec3| if d.z >= cos_max { uniform_cone_pdf(cos_max) } else { 0.0 };
+            let pdf = move |d: Vec3| {
+                if d.z >= cos_max {
+                    uniform_cone_pdf(cos_max)
+                } else {
+                    0.0
+                }
+            };
             assert_chi2(|u| Some(uniform_cone(u, cos_max)), pdf);
             let i = integrate_sphere(pdf);
             assert!((i - 1.0).abs() < 5e-3, "cos_max {cos_max}: {i}");
@@ -410,7 +441,10 @@ pub(crate) mod tests {
             if phi < 0.0 {
                 phi += 2.0 * PI;
             }
-            let (i, j) = ((r2 * n as f32) as usize, (phi / (2.0 * PI) * n as f32) as usize);
+            let (i, j) = (
+                (r2 * n as f32) as usize,
+                (phi / (2.0 * PI) * n as f32) as usize,
+            );
             hist[i.min(n - 1) * n + j.min(n - 1)] += 1.0;
         }
         let exp = vec![m as f64 / (n * n) as f64; n * n];
@@ -449,7 +483,10 @@ pub(crate) mod tests {
         let s = 64;
         for i in 0..s {
             for j in 0..s {
-                acc += d.pdf(Vec2::new((i as f32 + 0.5) / s as f32, (j as f32 + 0.5) / s as f32));
+                acc += d.pdf(Vec2::new(
+                    (i as f32 + 0.5) / s as f32,
+                    (j as f32 + 0.5) / s as f32,
+                ));
             }
         }
         assert!((acc / (s * s) as f32 - 1.0).abs() < 1e-4);

@@ -49,7 +49,12 @@ struct BuildPrim {
 }
 
 fn node_from(bounds: &Aabb, offset: u32, count: u32) -> BvhNode {
-    BvhNode { min: bounds.min.to_array(), offset, max: bounds.max.to_array(), count }
+    BvhNode {
+        min: bounds.min.to_array(),
+        offset,
+        max: bounds.max.to_array(),
+        count,
+    }
 }
 
 /// Builds the subtree over `ids` (positions `first..first + ids.len()` of the final order) and
@@ -64,7 +69,13 @@ fn build_recursive(prims: &[BuildPrim], ids: &mut [u32], first: u32, depth: u32)
 /// any tree (and so the traversal stack) whatever the input.
 const MAX_SAH_DEPTH: u32 = 40;
 
-fn build_into(prims: &[BuildPrim], ids: &mut [u32], first: u32, depth: u32, nodes: &mut Vec<BvhNode>) {
+fn build_into(
+    prims: &[BuildPrim],
+    ids: &mut [u32],
+    first: u32,
+    depth: u32,
+    nodes: &mut Vec<BvhNode>,
+) {
     let mut bounds = Aabb::EMPTY;
     let mut cbounds = Aabb::EMPTY;
     for &i in ids.iter() {
@@ -78,7 +89,11 @@ fn build_into(prims: &[BuildPrim], ids: &mut [u32], first: u32, depth: u32, node
     if n <= 2 {
         return;
     }
-    let split = if depth < MAX_SAH_DEPTH { find_split(prims, ids, &bounds, &cbounds) } else { None };
+    let split = if depth < MAX_SAH_DEPTH {
+        find_split(prims, ids, &bounds, &cbounds)
+    } else {
+        None
+    };
     let Some((axis, split_bin)) = split else {
         if n <= MAX_LEAF {
             return;
@@ -89,7 +104,9 @@ fn build_into(prims: &[BuildPrim], ids: &mut [u32], first: u32, depth: u32, node
     };
     let lo = cbounds.min[axis];
     let scale = BINS as f32 / (cbounds.max[axis] - lo);
-    let bin_of = |i: u32| -> usize { (((prims[i as usize].centroid[axis] - lo) * scale) as usize).min(BINS - 1) };
+    let bin_of = |i: u32| -> usize {
+        (((prims[i as usize].centroid[axis] - lo) * scale) as usize).min(BINS - 1)
+    };
     // In-place partition by bin.
     let mut l = 0;
     let mut r = n;
@@ -145,7 +162,12 @@ fn build_children(
 }
 
 /// The best binned SAH split over all three axes, or `None` when a leaf is cheaper.
-fn find_split(prims: &[BuildPrim], ids: &[u32], bounds: &Aabb, cbounds: &Aabb) -> Option<(usize, usize)> {
+fn find_split(
+    prims: &[BuildPrim],
+    ids: &[u32],
+    bounds: &Aabb,
+    cbounds: &Aabb,
+) -> Option<(usize, usize)> {
     let n = ids.len();
     let mut best: Option<(f32, usize, usize)> = None;
     for axis in 0..3 {
@@ -155,7 +177,10 @@ fn find_split(prims: &[BuildPrim], ids: &[u32], bounds: &Aabb, cbounds: &Aabb) -
             continue;
         }
         let scale = BINS as f32 / extent;
-        let mut bins = [Bin { bounds: Aabb::EMPTY, count: 0 }; BINS];
+        let mut bins = [Bin {
+            bounds: Aabb::EMPTY,
+            count: 0,
+        }; BINS];
         for &i in ids {
             let p = &prims[i as usize];
             let b = (((p.centroid[axis] - lo) * scale) as usize).min(BINS - 1);
@@ -181,7 +206,8 @@ fn find_split(prims: &[BuildPrim], ids: &[u32], bounds: &Aabb, cbounds: &Aabb) -
             if cnt == 0 || right_count[b + 1] == 0 {
                 continue;
             }
-            let cost = acc.surface_area() * cnt as f32 + right_area[b + 1] * right_count[b + 1] as f32;
+            let cost =
+                acc.surface_area() * cnt as f32 + right_area[b + 1] * right_count[b + 1] as f32;
             if best.is_none_or(|(c, _, _)| cost < c) {
                 best = Some((cost, axis, b));
             }
@@ -226,25 +252,46 @@ impl Bvh {
         if bounds.is_empty() {
             return Bvh::default();
         }
-        let prims: Vec<BuildPrim> = bounds.iter().map(|b| BuildPrim { bounds: *b, centroid: b.center() }).collect();
+        let prims: Vec<BuildPrim> = bounds
+            .iter()
+            .map(|b| BuildPrim {
+                bounds: *b,
+                centroid: b.center(),
+            })
+            .collect();
         let mut ids: Vec<u32> = (0..bounds.len() as u32).collect();
         let nodes = build_recursive(&prims, &mut ids, 0, 0);
-        Bvh { nodes, prim_order: ids }
+        Bvh {
+            nodes,
+            prim_order: ids,
+        }
     }
 
     /// Bounds of everything in the hierarchy.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, |n| Aabb { min: n.min.into(), max: n.max.into() })
+        self.nodes.first().map_or(Aabb::EMPTY, |n| Aabb {
+            min: n.min.into(),
+            max: n.max.into(),
+        })
     }
 
     /// Closest-hit traversal. `hit(slot, t_max)` intersects the primitive in leaf slot `slot`,
     /// and on a hit closer than `*t_max` lowers `*t_max`; children are visited near-first.
     #[inline]
-    pub fn traverse<F: FnMut(u32, &mut f32)>(&self, o: Vec3, d: Vec3, mut t_max: f32, mut hit: F) -> f32 {
+    pub fn traverse<F: FnMut(u32, &mut f32)>(
+        &self,
+        o: Vec3,
+        d: Vec3,
+        mut t_max: f32,
+        mut hit: F,
+    ) -> f32 {
         if self.nodes.is_empty() {
             return t_max;
         }
-        let r = RayBoxData { o: o.into(), inv_d: Vec3A::ONE / Vec3A::from(d) };
+        let r = RayBoxData {
+            o: o.into(),
+            inv_d: Vec3A::ONE / Vec3A::from(d),
+        };
         let mut stack = [0u32; 96];
         let mut sp = 0usize;
         let mut idx = 0u32;
@@ -297,11 +344,20 @@ impl Bvh {
     /// Any-hit traversal: `hit(slot, t_max)` returns true when the primitive blocks the ray,
     /// which ends the traversal.
     #[inline]
-    pub fn any_hit<F: FnMut(u32, f32) -> bool>(&self, o: Vec3, d: Vec3, t_max: f32, mut hit: F) -> bool {
+    pub fn any_hit<F: FnMut(u32, f32) -> bool>(
+        &self,
+        o: Vec3,
+        d: Vec3,
+        t_max: f32,
+        mut hit: F,
+    ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let r = RayBoxData { o: o.into(), inv_d: Vec3A::ONE / Vec3A::from(d) };
+        let r = RayBoxData {
+            o: o.into(),
+            inv_d: Vec3A::ONE / Vec3A::from(d),
+        };
         let mut stack = [0u32; 96];
         let mut sp = 0usize;
         let mut idx = 0u32;
@@ -342,7 +398,11 @@ mod tests {
         (0..n)
             .map(|_| {
                 let c = v() * 10.0;
-                [c + v() - Vec3::splat(0.5), c + v() - Vec3::splat(0.5), c + v() - Vec3::splat(0.5)]
+                [
+                    c + v() - Vec3::splat(0.5),
+                    c + v() - Vec3::splat(0.5),
+                    c + v() - Vec3::splat(0.5),
+                ]
             })
             .collect()
     }
@@ -363,12 +423,22 @@ mod tests {
             let bvh = Bvh::build(&bounds);
             let mut sorted = bvh.prim_order.clone();
             sorted.sort();
-            assert_eq!(sorted, (0..n as u32).collect::<Vec<_>>(), "every primitive exactly once");
-            let ordered: Vec<[Vec3; 3]> = bvh.prim_order.iter().map(|&i| tris[i as usize]).collect();
+            assert_eq!(
+                sorted,
+                (0..n as u32).collect::<Vec<_>>(),
+                "every primitive exactly once"
+            );
+            let ordered: Vec<[Vec3; 3]> =
+                bvh.prim_order.iter().map(|&i| tris[i as usize]).collect();
             let mut rng = Pcg32::new(99, 3);
             for _ in 0..500 {
-                let o = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 14.0 - Vec3::splat(2.0);
-                let d = Vec3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+                let o = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 14.0
+                    - Vec3::splat(2.0);
+                let d = Vec3::new(
+                    rng.uniform() - 0.5,
+                    rng.uniform() - 0.5,
+                    rng.uniform() - 0.5,
+                );
                 let wr = WatertightRay::new(o, d);
                 let brute = tris
                     .iter()

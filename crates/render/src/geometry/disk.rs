@@ -26,7 +26,12 @@ impl Disk {
         if flip_normals {
             normal = -normal;
         }
-        Self { to_world, flip_normals, normal, area: PI * ex.cross(ey).length() }
+        Self {
+            to_world,
+            flip_normals,
+            normal,
+            area: PI * ex.cross(ey).length(),
+        }
     }
 
     /// Intersection distance in (0, t_max). Affine maps preserve the ray parameter, so the
@@ -58,7 +63,12 @@ impl Disk {
             phi += 2.0 * PI;
         }
         let uv = Vec2::new(l.truncate().length(), phi / (2.0 * PI));
-        SurfacePoint { p: self.to_world.point(l), n: self.normal, ns: self.normal, uv }
+        SurfacePoint {
+            p: self.to_world.point(l),
+            n: self.normal,
+            ns: self.normal,
+            uv,
+        }
     }
 
     /// Surface area.
@@ -81,12 +91,23 @@ mod tests {
 
     #[test]
     fn scaled_disk() {
-        let m = Mat4::from_translation(Vec3::new(0.0, 0.0, 2.0)) * Mat4::from_scale(Vec3::new(2.0, 3.0, 1.0));
+        let m = Mat4::from_translation(Vec3::new(0.0, 0.0, 2.0))
+            * Mat4::from_scale(Vec3::new(2.0, 3.0, 1.0));
         let d = Disk::new(Transform::new(m).unwrap(), false);
         assert!((d.area() - 6.0 * PI).abs() < 1e-4);
-        assert!((d.intersect(Vec3::new(1.9, 0.0, 0.0), Vec3::Z, 10.0).unwrap() - 2.0).abs() < 1e-6);
-        assert!(d.intersect(Vec3::new(2.1, 0.0, 0.0), Vec3::Z, 10.0).is_none());
-        assert!(d.intersect(Vec3::new(0.0, 2.9, 0.0), Vec3::Z, 10.0).is_some());
+        assert!(
+            (d.intersect(Vec3::new(1.9, 0.0, 0.0), Vec3::Z, 10.0)
+                .unwrap()
+                - 2.0)
+                .abs()
+                < 1e-6
+        );
+        assert!(d
+            .intersect(Vec3::new(2.1, 0.0, 0.0), Vec3::Z, 10.0)
+            .is_none());
+        assert!(d
+            .intersect(Vec3::new(0.0, 2.9, 0.0), Vec3::Z, 10.0)
+            .is_some());
         assert!((d.surface_point(Vec3::new(0.0, 0.0, 2.0)).n - Vec3::Z).length() < 1e-6);
         let f = Disk::new(Transform::new(m).unwrap(), true);
         assert!((f.surface_point(Vec3::new(0.0, 0.0, 2.0)).n + Vec3::Z).length() < 1e-6);

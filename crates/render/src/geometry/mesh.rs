@@ -9,13 +9,21 @@ use glam::{Vec2, Vec3};
 pub enum MeshError {
     /// A face refers to a vertex that does not exist.
     #[error("face {face} refers to vertex {index}, but the mesh has {count} vertices")]
-    IndexOutOfRange { face: usize, index: u32, count: usize },
+    IndexOutOfRange {
+        face: usize,
+        index: u32,
+        count: usize,
+    },
     /// A vertex position is NaN or infinite.
     #[error("vertex {0} has a non-finite position")]
     NonFinitePosition(usize),
     /// Normal / uv arrays must match the vertex count.
     #[error("{what} has {found} entries for {count} vertices")]
-    AttributeCount { what: &'static str, found: usize, count: usize },
+    AttributeCount {
+        what: &'static str,
+        found: usize,
+        count: usize,
+    },
 }
 
 /// A triangle mesh in world space.
@@ -61,13 +69,28 @@ impl TriangleMesh {
             }
         }
         let identity = *to_world == Transform::default();
-        let positions = if identity { positions } else { positions.into_iter().map(|p| to_world.point(p)).collect() };
+        let positions = if identity {
+            positions
+        } else {
+            positions.into_iter().map(|p| to_world.point(p)).collect()
+        };
         let normals = if identity {
             normals
         } else {
-            normals.into_iter().map(|n| to_world.normal(n).normalize_or_zero()).collect()
+            normals
+                .into_iter()
+                .map(|n| to_world.normal(n).normalize_or_zero())
+                .collect()
         };
-        let mut mesh = Self { positions, normals, uvs, indices, flip_normals, area_distribution: None, total_area: 0.0 };
+        let mut mesh = Self {
+            positions,
+            normals,
+            uvs,
+            indices,
+            flip_normals,
+            area_distribution: None,
+            total_area: 0.0,
+        };
         mesh.total_area = (0..mesh.indices.len()).map(|i| mesh.triangle_area(i)).sum();
         Ok(mesh)
     }
@@ -81,7 +104,11 @@ impl TriangleMesh {
     #[inline]
     pub fn triangle(&self, i: usize) -> [Vec3; 3] {
         let [a, b, c] = self.indices[i];
-        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
     }
 
     /// Area of triangle `i`.
@@ -107,7 +134,9 @@ impl TriangleMesh {
     /// Prepares area sampling (a distribution over triangle areas); called for emitters.
     pub fn prepare_sampling(&mut self) {
         if self.area_distribution.is_none() {
-            let areas: Vec<f32> = (0..self.indices.len()).map(|i| self.triangle_area(i)).collect();
+            let areas: Vec<f32> = (0..self.indices.len())
+                .map(|i| self.triangle_area(i))
+                .collect();
             self.area_distribution = Some(Distribution1D::new(&areas));
         }
     }
@@ -140,7 +169,10 @@ impl TriangleMesh {
     /// proportion to its area, then a uniform point on it (the lecture, slide 5).
     /// [`Self::prepare_sampling`] must have been called.
     pub fn sample_area(&self, u: Vec2) -> SurfacePoint {
-        let dist = self.area_distribution.as_ref().expect("prepare_sampling before sampling a mesh");
+        let dist = self
+            .area_distribution
+            .as_ref()
+            .expect("prepare_sampling before sampling a mesh");
         let (i, _, u_rest) = dist.sample_discrete_remapped(u.x);
         self.surface_point(i, uniform_triangle(Vec2::new(u_rest, u.y)))
     }

@@ -28,7 +28,11 @@ pub struct Ray {
 impl Ray {
     /// A ray with unbounded extent.
     pub fn new(o: Vec3, d: Vec3) -> Self {
-        Self { o, d, t_max: f32::INFINITY }
+        Self {
+            o,
+            d,
+            t_max: f32::INFINITY,
+        }
     }
     /// Point at distance t.
     #[inline]
@@ -71,7 +75,10 @@ impl Default for Aabb {
 
 impl Aabb {
     /// The empty box (union identity).
-    pub const EMPTY: Aabb = Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
+    pub const EMPTY: Aabb = Aabb {
+        min: Vec3::splat(f32::INFINITY),
+        max: Vec3::splat(f32::NEG_INFINITY),
+    };
     /// Box around one point.
     #[inline]
     pub fn from_point(p: Vec3) -> Self {
@@ -86,7 +93,10 @@ impl Aabb {
     /// Union of two boxes.
     #[inline]
     pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
+        Aabb {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
     }
     /// True when the box contains no point.
     pub fn is_empty(&self) -> bool {
@@ -166,7 +176,10 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Self { m: Mat4::IDENTITY, inv: Mat4::IDENTITY }
+        Self {
+            m: Mat4::IDENTITY,
+            inv: Mat4::IDENTITY,
+        }
     }
 }
 
@@ -177,7 +190,10 @@ impl Transform {
         if !det.is_finite() || det.abs() < 1e-30 || !m.is_finite() {
             return None;
         }
-        Some(Self { m, inv: m.inverse() })
+        Some(Self {
+            m,
+            inv: m.inverse(),
+        })
     }
     /// Applies to a point.
     #[inline]
@@ -206,7 +222,12 @@ mod tests {
 
     #[test]
     fn frame_is_orthonormal() {
-        for n in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.4, 0.866).normalize()] {
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::X,
+            Vec3::new(0.3, -0.4, 0.866).normalize(),
+        ] {
             let f = Frame::from_normal(n);
             assert!(f.s.dot(f.t).abs() < 1e-6 && f.s.dot(f.n).abs() < 1e-6);
             assert!((f.s.cross(f.t) - f.n).length() < 1e-5);

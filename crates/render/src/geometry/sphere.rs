@@ -130,15 +130,27 @@ mod tests {
 
     #[test]
     fn intersection() {
-        let s = Sphere { center: Vec3::new(0.0, 0.0, 5.0), radius: 1.0, flip_normals: false };
+        let s = Sphere {
+            center: Vec3::new(0.0, 0.0, 5.0),
+            radius: 1.0,
+            flip_normals: false,
+        };
         let t = s.intersect(Vec3::ZERO, Vec3::Z, f32::INFINITY).unwrap();
         assert!((t - 4.0).abs() < 1e-5);
-        let t = s.intersect(Vec3::new(0.0, 0.0, 5.0), Vec3::Z, f32::INFINITY).unwrap();
+        let t = s
+            .intersect(Vec3::new(0.0, 0.0, 5.0), Vec3::Z, f32::INFINITY)
+            .unwrap();
         assert!((t - 1.0).abs() < 1e-5);
         assert!(s.intersect(Vec3::ZERO, -Vec3::Z, f32::INFINITY).is_none());
-        assert!(s.intersect(Vec3::new(1.01, 0.0, 0.0), Vec3::Z, f32::INFINITY).is_none());
+        assert!(s
+            .intersect(Vec3::new(1.01, 0.0, 0.0), Vec3::Z, f32::INFINITY)
+            .is_none());
         // A tiny sphere far away stays accurate.
-        let small = Sphere { center: Vec3::new(0.0, 0.0, 1e4), radius: 1e-2, flip_normals: false };
+        let small = Sphere {
+            center: Vec3::new(0.0, 0.0, 1e4),
+            radius: 1e-2,
+            flip_normals: false,
+        };
         let t = small.intersect(Vec3::ZERO, Vec3::Z, f32::INFINITY).unwrap();
         assert!((t - (1e4 - 1e-2)).abs() < 2e-3, "{t}");
     }
@@ -147,13 +159,23 @@ mod tests {
     /// directions that hit the sphere.
     #[test]
     fn solid_angle_sampling_chi2() {
-        let s = Sphere { center: Vec3::new(0.3, -0.2, 2.5), radius: 1.2, flip_normals: false };
+        let s = Sphere {
+            center: Vec3::new(0.3, -0.2, 2.5),
+            radius: 1.2,
+            flip_normals: false,
+        };
         let r = Vec3::ZERO;
         let pdf = |d: Vec3| match s.intersect(r, d, f32::INFINITY) {
             Some(t) => s.pdf_solid_angle(r, r + t * d, d),
             None => 0.0,
         };
-        assert_chi2(|u| s.sample_solid_angle(r, u).map(|(sp, _)| (sp.p - r).normalize()), pdf);
+        assert_chi2(
+            |u| {
+                s.sample_solid_angle(r, u)
+                    .map(|(sp, _)| (sp.p - r).normalize())
+            },
+            pdf,
+        );
         let i = integrate_sphere(pdf);
         assert!((i - 1.0).abs() < 1e-2, "∫pdf = {i}");
     }
@@ -161,20 +183,34 @@ mod tests {
     /// From inside, area sampling converted to solid angle: χ² and normalisation.
     #[test]
     fn inside_sampling_chi2() {
-        let s = Sphere { center: Vec3::ZERO, radius: 2.0, flip_normals: true };
+        let s = Sphere {
+            center: Vec3::ZERO,
+            radius: 2.0,
+            flip_normals: true,
+        };
         let r = Vec3::new(0.5, 0.3, -0.4);
         let pdf = |d: Vec3| match s.intersect(r, d, f32::INFINITY) {
             Some(t) => s.pdf_solid_angle(r, r + t * d, d),
             None => 0.0,
         };
-        assert_chi2(|u| s.sample_solid_angle(r, u).map(|(sp, _)| (sp.p - r).normalize()), pdf);
+        assert_chi2(
+            |u| {
+                s.sample_solid_angle(r, u)
+                    .map(|(sp, _)| (sp.p - r).normalize())
+            },
+            pdf,
+        );
         let i = integrate_sphere(pdf);
         assert!((i - 1.0).abs() < 1e-2, "∫pdf = {i}");
     }
 
     #[test]
     fn area_sampling_is_uniform_on_the_sphere() {
-        let s = Sphere { center: Vec3::new(1.0, 2.0, 3.0), radius: 0.5, flip_normals: false };
+        let s = Sphere {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            radius: 0.5,
+            flip_normals: false,
+        };
         assert_chi2(|u| Some(s.sample_area(u).n), |_| 1.0 / (4.0 * PI));
     }
 }

@@ -22,14 +22,32 @@ impl WatertightRay {
     #[inline]
     pub fn new(o: Vec3, d: Vec3) -> Self {
         let a = d.abs();
-        let kz = if a.x > a.y { if a.x > a.z { 0 } else { 2 } } else if a.y > a.z { 1 } else { 2 };
+        let kz = if a.x > a.y {
+            if a.x > a.z {
+                0
+            } else {
+                2
+            }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
         let mut kx = (kz + 1) % 3;
         let mut ky = (kx + 1) % 3;
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / d[kz];
-        Self { o, kx, ky, kz, sx: -d[kx] * sz, sy: -d[ky] * sz, sz }
+        Self {
+            o,
+            kx,
+            ky,
+            kz,
+            sx: -d[kx] * sz,
+            sy: -d[ky] * sz,
+            sz,
+        }
     }
 }
 
@@ -44,7 +62,13 @@ pub struct TriangleHit {
 
 /// Intersects the triangle (p0, p1, p2) within (0, t_max).
 #[inline]
-pub fn intersect_triangle(r: &WatertightRay, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
+pub fn intersect_triangle(
+    r: &WatertightRay,
+    p0: Vec3,
+    p1: Vec3,
+    p2: Vec3,
+    t_max: f32,
+) -> Option<TriangleHit> {
     let a = p0 - r.o;
     let b = p1 - r.o;
     let c = p2 - r.o;
@@ -80,7 +104,10 @@ pub fn intersect_triangle(r: &WatertightRay, p0: Vec3, p1: Vec3, p2: Vec3, t_max
     if !(t > 0.0 && t < t_max) {
         return None;
     }
-    Some(TriangleHit { t, b: [u * inv, v * inv, w * inv] })
+    Some(TriangleHit {
+        t,
+        b: [u * inv, v * inv, w * inv],
+    })
 }
 
 #[cfg(test)]
@@ -90,7 +117,11 @@ mod tests {
 
     #[test]
     fn hits_and_misses() {
-        let (p0, p1, p2) = (Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        let (p0, p1, p2) = (
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        );
         let r = WatertightRay::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, -1.0));
         let h = intersect_triangle(&r, p0, p1, p2, f32::INFINITY).unwrap();
         assert!((h.t - 1.0).abs() < 1e-6);
@@ -105,13 +136,22 @@ mod tests {
     /// Rays aimed at the shared edge of two triangles hit exactly one of them, never none.
     #[test]
     fn watertight_on_shared_edges() {
-        let q = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+        let q = [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
         let mut rng = Pcg32::new(1, 2);
         for _ in 0..100_000 {
             // Points on the diagonal p0–p2, from a random origin.
             let s = rng.uniform() * 2.0 - 1.0;
             let target = Vec3::new(s, s, 0.0);
-            let o = Vec3::new(rng.uniform() * 4.0 - 2.0, rng.uniform() * 4.0 - 2.0, 1.0 + rng.uniform() * 3.0);
+            let o = Vec3::new(
+                rng.uniform() * 4.0 - 2.0,
+                rng.uniform() * 4.0 - 2.0,
+                1.0 + rng.uniform() * 3.0,
+            );
             let r = WatertightRay::new(o, target - o);
             let a = intersect_triangle(&r, q[0], q[1], q[2], f32::INFINITY).is_some();
             let b = intersect_triangle(&r, q[0], q[2], q[3], f32::INFINITY).is_some();

@@ -57,7 +57,11 @@ fn tables() -> &'static Tables {
         let d65_at = |lambda: f64| -> f64 {
             let k = d65.partition_point(|r| r[0] <= lambda);
             if k == 0 || k == d65.len() {
-                return if k == d65.len() && d65[k - 1][0] == lambda { d65[k - 1][1] } else { 0.0 };
+                return if k == d65.len() && d65[k - 1][0] == lambda {
+                    d65[k - 1][1]
+                } else {
+                    0.0
+                };
             }
             let (a, b) = (&d65[k - 1], &d65[k]);
             let f = (lambda - a[0]) / (b[0] - a[0]);
@@ -93,7 +97,11 @@ fn lookup(table: &[f32; N_SAMPLES], lambda: f32) -> f32 {
 #[inline]
 pub fn xyz_bar(lambda: f32) -> [f32; 3] {
     let t = tables();
-    [lookup(&t.x, lambda), lookup(&t.y, lambda), lookup(&t.z, lambda)]
+    [
+        lookup(&t.x, lambda),
+        lookup(&t.y, lambda),
+        lookup(&t.z, lambda),
+    ]
 }
 
 /// ȳ(λ) alone (photopic luminous efficiency), 0 outside 360–830 nm.

@@ -63,14 +63,21 @@ impl RgbToSpectrumTable {
         let n_coeffs = 3 * res * res * res * 3;
         let expected = 16 + 4 * (res + n_coeffs);
         if bytes.len() != expected || res < 2 {
-            return Err(TableError::BadSize { got: bytes.len(), expected });
+            return Err(TableError::BadSize {
+                got: bytes.len(),
+                expected,
+            });
         }
         let floats: Vec<f32> = bytes[16..]
             .chunks_exact(4)
             .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
             .collect();
         let (z_nodes, coeffs) = floats.split_at(res);
-        Ok(Self { res, z_nodes: z_nodes.to_vec(), coeffs: coeffs.to_vec() })
+        Ok(Self {
+            res,
+            z_nodes: z_nodes.to_vec(),
+            coeffs: coeffs.to_vec(),
+        })
     }
 
     /// The table for linear sRGB primaries under D65 (as Mitsuba 3 and pbrt-v4 use).
@@ -138,7 +145,10 @@ mod tests {
     fn sigmoid_limits() {
         assert_eq!(sigmoid_polynomial([0.0, 0.0, 0.0], 500.0), 0.5);
         assert_eq!(sigmoid_polynomial([0.0, 0.0, f32::INFINITY], 500.0), 1.0);
-        assert_eq!(sigmoid_polynomial([0.0, 0.0, f32::NEG_INFINITY], 500.0), 0.0);
+        assert_eq!(
+            sigmoid_polynomial([0.0, 0.0, f32::NEG_INFINITY], 500.0),
+            0.0
+        );
         assert!(sigmoid_polynomial([0.0, 1.0, -500.0], 700.0) > 0.99);
     }
 

@@ -71,7 +71,13 @@ impl SampledSpectrum {
     /// Per-wavelength division that gives 0 where the divisor is 0.
     #[inline]
     pub fn safe_div(self, d: Self) -> Self {
-        Self::from_fn(|i| if d.0[i] != 0.0 { self.0[i] / d.0[i] } else { 0.0 })
+        Self::from_fn(|i| {
+            if d.0[i] != 0.0 {
+                self.0[i] / d.0[i]
+            } else {
+                0.0
+            }
+        })
     }
 }
 
@@ -203,7 +209,10 @@ impl SampledWavelengths {
             }
             *l = LAMBDA_MIN + up * range;
         }
-        Self { lambda, pdf: [1.0 / range; N_WAVELENGTHS] }
+        Self {
+            lambda,
+            pdf: [1.0 / range; N_WAVELENGTHS],
+        }
     }
 
     /// The hero wavelength in nm.

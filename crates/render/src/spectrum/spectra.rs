@@ -61,18 +61,29 @@ impl PiecewiseLinear {
     pub fn eval(&self, lambda: f32) -> f32 {
         let n = self.lambda.len();
         if n == 1 {
-            return if lambda == self.lambda[0] { self.values[0] } else { 0.0 };
+            return if lambda == self.lambda[0] {
+                self.values[0]
+            } else {
+                0.0
+            };
         }
         if lambda < self.lambda[0] || lambda > self.lambda[n - 1] {
             return 0.0;
         }
-        let i = self.lambda.partition_point(|&l| l <= lambda).clamp(1, n - 1) - 1;
+        let i = self
+            .lambda
+            .partition_point(|&l| l <= lambda)
+            .clamp(1, n - 1)
+            - 1;
         let t = (lambda - self.lambda[i]) / (self.lambda[i + 1] - self.lambda[i]);
         self.values[i] * (1.0 - t) + self.values[i + 1] * t
     }
     /// Largest value in the table.
     pub fn max_value(&self) -> f32 {
-        self.values.iter().copied().fold(f32::NEG_INFINITY, f32::max)
+        self.values
+            .iter()
+            .copied()
+            .fold(f32::NEG_INFINITY, f32::max)
     }
 }
 
@@ -133,7 +144,11 @@ fn check_rgb(rgb: [f32; 3]) -> Result<(), SpectrumError> {
 fn unbounded_coeffs(rgb: [f32; 3]) -> ([f32; 3], f32) {
     let m = rgb[0].max(rgb[1]).max(rgb[2]);
     let scale = 2.0 * m;
-    let c = if scale > 0.0 { rgb.map(|v| v / scale) } else { [0.0; 3] };
+    let c = if scale > 0.0 {
+        rgb.map(|v| v / scale)
+    } else {
+        [0.0; 3]
+    };
     (RgbToSpectrumTable::srgb().coefficients(c), scale)
 }
 
@@ -144,7 +159,9 @@ impl Spectrum {
         if rgb.iter().any(|&c| c > 1.0) {
             return Err(SpectrumError::ReflectanceOutOfRange(rgb[0], rgb[1], rgb[2]));
         }
-        Ok(Spectrum::RgbAlbedo { coeffs: RgbToSpectrumTable::srgb().coefficients(rgb) })
+        Ok(Spectrum::RgbAlbedo {
+            coeffs: RgbToSpectrumTable::srgb().coefficients(rgb),
+        })
     }
     /// An unbounded, non-negative RGB quantity.
     pub fn rgb_unbounded(rgb: [f32; 3]) -> Result<Self, SpectrumError> {
@@ -210,7 +227,9 @@ impl Spectrum {
         match self {
             Spectrum::Constant(v) => *v,
             Spectrum::Table(t) => t.max_value(),
-            _ => (0..=470).map(|i| self.eval(LAMBDA_MIN + i as f32)).fold(0.0, f32::max),
+            _ => (0..=470)
+                .map(|i| self.eval(LAMBDA_MIN + i as f32))
+                .fold(0.0, f32::max),
         }
     }
 
@@ -223,7 +242,10 @@ impl Spectrum {
     /// Mean value over 360–830 nm (1 nm steps).
     pub fn mean(&self) -> f32 {
         let n = (LAMBDA_MAX - LAMBDA_MIN) as usize + 1;
-        (0..n).map(|i| self.eval(LAMBDA_MIN + i as f32) as f64).sum::<f64>() as f32 / n as f32
+        (0..n)
+            .map(|i| self.eval(LAMBDA_MIN + i as f32) as f64)
+            .sum::<f64>() as f32
+            / n as f32
     }
 
     /// Multiplies the spectrum by a constant.
@@ -232,19 +254,25 @@ impl Spectrum {
             Spectrum::Constant(v) => Spectrum::Constant(v * k),
             Spectrum::Table(t) => {
                 let values = t.values.iter().map(|v| v * k).collect();
-                Spectrum::Table(PiecewiseLinear { lambda: t.lambda, values })
+                Spectrum::Table(PiecewiseLinear {
+                    lambda: t.lambda,
+                    values,
+                })
             }
-            Spectrum::Blackbody { temperature, scale } => {
-                Spectrum::Blackbody { temperature, scale: scale * k }
-            }
+            Spectrum::Blackbody { temperature, scale } => Spectrum::Blackbody {
+                temperature,
+                scale: scale * k,
+            },
             Spectrum::D65 { scale } => Spectrum::D65 { scale: scale * k },
             Spectrum::RgbAlbedo { coeffs } => Spectrum::RgbUnbounded { coeffs, scale: k },
-            Spectrum::RgbUnbounded { coeffs, scale } => {
-                Spectrum::RgbUnbounded { coeffs, scale: scale * k }
-            }
-            Spectrum::RgbIlluminant { coeffs, scale } => {
-                Spectrum::RgbIlluminant { coeffs, scale: scale * k }
-            }
+            Spectrum::RgbUnbounded { coeffs, scale } => Spectrum::RgbUnbounded {
+                coeffs,
+                scale: scale * k,
+            },
+            Spectrum::RgbIlluminant { coeffs, scale } => Spectrum::RgbIlluminant {
+                coeffs,
+                scale: scale * k,
+            },
         }
     }
 }
@@ -268,7 +296,10 @@ mod tests {
 
     #[test]
     fn table_rejects_bad_input() {
-        assert_eq!(PiecewiseLinear::new(vec![], vec![]), Err(SpectrumError::EmptyTable));
+        assert_eq!(
+            PiecewiseLinear::new(vec![], vec![]),
+            Err(SpectrumError::EmptyTable)
+        );
         assert!(matches!(
             PiecewiseLinear::new(vec![500.0, 400.0], vec![1.0, 1.0]),
             Err(SpectrumError::NotIncreasing(..))
@@ -300,7 +331,10 @@ mod tests {
     #[test]
     fn blackbody_chromaticity_on_planck_locus() {
         for t in [2000.0f32, 3000.0, 4000.0, 5500.0, 6500.0, 10000.0] {
-            let s = Spectrum::Blackbody { temperature: t, scale: 1.0 };
+            let s = Spectrum::Blackbody {
+                temperature: t,
+                scale: 1.0,
+            };
             let xyz = spectrum_to_xyz(|l| s.eval(l));
             let d = xyz[0] + 15.0 * xyz[1] + 3.0 * xyz[2];
             let (u, v) = (4.0 * xyz[0] / d, 6.0 * xyz[1] / d);
@@ -319,7 +353,12 @@ mod tests {
 
     #[test]
     fn rgb_illuminant_lands_as_its_rgb() {
-        for rgb in [[1.0, 1.0, 1.0], [0.8, 0.2, 0.1], [2.0, 5.0, 0.5], [0.0, 0.0, 3.0]] {
+        for rgb in [
+            [1.0, 1.0, 1.0],
+            [0.8, 0.2, 0.1],
+            [2.0, 5.0, 0.5],
+            [0.0, 0.0, 3.0],
+        ] {
             let s = Spectrum::rgb_illuminant(rgb).unwrap();
             let out = xyz_to_linear_srgb(spectrum_to_xyz(|l| s.eval(l)));
             for k in 0..3 {

@@ -1,0 +1,232 @@
+//! Bidirectional scattering distribution functions in the local shading frame, where the
+//! shading normal is +z and `wo` (towards the viewer or the previous vertex) and `wi` (towards
+//! the light or the next vertex) are unit vectors.
+//!
+//! As in Mitsuba 3, [`Bsdf::eval`] returns f(wo, wi)·|cos θi| (the cosine foreshortening
+//! included), and [`BsdfSample::weight`] is f·|cos θi| / pdf.
+
+use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
+use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+/// What a path carries. Radiance is scaled by (nᵢ/nₜ)² across refracting interfaces; importance
+/// and photon flux are not (Veach 1997, §5.2), so photon tracing reuses the same BSDFs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransportMode {
+    /// A camera path: the path carries radiance from lights towards the camera.
+    Radiance,
+    /// A light or photon path: the path carries importance / flux.
+    Importance,
+}
+
+/// A sampled scattering direction.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfSample {
+    /// Sampled direction in the local frame.
+    pub wi: Vec3,
+    /// f·|cos θi| / pdf (for a delta lobe: the lobe's weight).
+    pub weight: SampledSpectrum,
+    /// Solid-angle density of `wi` (for a delta lobe: the discrete probability of the lobe).
+    pub pdf: f32,
+    /// The sample came from a Dirac delta lobe (no MIS possible).
+    pub delta: bool,
+    /// Relative index of refraction ηₜ/ηᵢ crossed by the sample (1 for reflection).
+    pub eta: f32,
+}
+
+/// The BSDFs of turbid.
+#[derive(Clone, Debug)]
+pub enum Bsdf {
+    /// Lambertian reflection on the front side only (Mitsuba's `diffuse`).
+    Diffuse {
+        /// Albedo ρ(λ) ∈ [0, 1].
+        reflectance: Spectrum,
+    },
+    /// The same BSDF on both sides (Mitsuba's `twosided`): the back side sees the front BSDF
+    /// mirrored through the surface.
+    TwoSided(Box<Bsdf>),
+}
+
+impl Bsdf {
+    /// True when the BSDF has a non-delta component (next-event estimation is worthwhile).
+    pub fn is_smooth(&self) -> bool {
+        match self {
+            Bsdf::Diffuse { .. } => true,
+            Bsdf::TwoSided(b) => b.is_smooth(),
+        }
+    }
+
+    /// f(wo, wi)·|cos θi| at the path's wavelengths.
+    // `mode` matters to refracting BSDFs (radiance scaling), which later variants add.
+    #[allow(clippy::only_used_in_recursion)]
+    pub fn eval(
+        &self,
+        wo: Vec3,
+        wi: Vec3,
+        wl: &SampledWavelengths,
+        mode: TransportMode,
+    ) -> SampledSpectrum {
+        match self {
+            Bsdf::Diffuse { reflectance } => {
+                if wo.z <= 0.0 || wi.z <= 0.0 {
+                    return SampledSpectrum::zero();
+                }
+                reflectance.sample(wl) * (FRAC_1_PI * wi.z)
+            }
+            Bsdf::TwoSided(b) => {
+                let (wo, wi) = if wo.z < 0.0 {
+                    (flip(wo), flip(wi))
+                } else {
+                    (wo, wi)
+                };
+                b.eval(wo, wi, wl, mode)
+            }
+        }
+    }
+
+    /// Solid-angle density with which [`Bsdf::sample`] produces `wi`.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Bsdf::Diffuse { .. } => {
+                if wo.z <= 0.0 || wi.z <= 0.0 {
+                    0.0
+                } else {
+                    cosine_hemisphere_pdf(wi.z)
+                }
+            }
+            Bsdf::TwoSided(b) => {
+                let (wo, wi) = if wo.z < 0.0 {
+                    (flip(wo), flip(wi))
+                } else {
+                    (wo, wi)
+                };
+                b.pdf(wo, wi)
+            }
+        }
+    }
+
+    /// Samples `wi` given `wo`, with one number `u1` to choose a lobe and `u2` for the direction.
+    #[allow(clippy::only_used_in_recursion)]
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u1: f32,
+        u2: Vec2,
+        wl: &SampledWavelengths,
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
+        match self {
+            Bsdf::Diffuse { reflectance } => {
+                if wo.z <= 0.0 {
+                    return None;
+                }
+                let wi = cosine_hemisphere(u2);
+                if wi.z <= 0.0 {
+                    return None;
+                }
+                // f cos / pdf = (ρ/π) cos / (cos/π) = ρ.
+                Some(BsdfSample {
+                    wi,
+                    weight: reflectance.sample(wl),
+                    pdf: cosine_hemisphere_pdf(wi.z),
+                    delta: false,
+                    eta: 1.0,
+                })
+            }
+            Bsdf::TwoSided(b) => {
+                if wo.z < 0.0 {
+                    let mut s = b.sample(flip(wo), u1, u2, wl, mode)?;
+                    s.wi = flip(s.wi);
+                    Some(s)
+                } else {
+                    b.sample(wo, u1, u2, wl, mode)
+                }
+            }
+        }
+    }
+}
+
+#[inline]
+fn flip(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, -v.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Pcg32;
+    use crate::sampling::tests::{assert_chi2, integrate_sphere};
+
+    fn wl() -> SampledWavelengths {
+        SampledWavelengths::sample_visible(0.3)
+    }
+
+    fn bsdfs() -> Vec<Bsdf> {
+        let d = Bsdf::Diffuse {
+            reflectance: Spectrum::Constant(0.7),
+        };
+        vec![d.clone(), Bsdf::TwoSided(Box::new(d))]
+    }
+
+    /// χ² of sampling against pdf, ∫pdf = 1, and sample weights equal to eval / pdf.
+    #[test]
+    fn sampling_matches_pdf_and_eval() {
+        let wl = wl();
+        for b in bsdfs() {
+            for wo in [
+                Vec3::new(0.3, 0.2, 0.93).normalize(),
+                Vec3::new(-0.7, 0.1, 0.2).normalize(),
+            ] {
+                assert_chi2(
+                    |u| {
+                        b.sample(wo, 0.5, u, &wl, TransportMode::Radiance)
+                            .map(|s| s.wi)
+                    },
+                    |wi| b.pdf(wo, wi),
+                );
+                let i = integrate_sphere(|wi| b.pdf(wo, wi));
+                assert!((i - 1.0).abs() < 2e-3, "∫pdf = {i}");
+                let mut rng = Pcg32::new(1, 2);
+                for _ in 0..1000 {
+                    let u = Vec2::new(rng.uniform(), rng.uniform());
+                    if let Some(s) = b.sample(wo, 0.5, u, &wl, TransportMode::Radiance) {
+                        let f = b.eval(wo, s.wi, &wl, TransportMode::Radiance);
+                        assert!(((f / s.pdf)[0] - s.weight[0]).abs() < 1e-4);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Energy: ∫ f cos dω = ρ for the Lambertian lobe (white furnace of the BSDF alone).
+    #[test]
+    fn diffuse_albedo_is_reflectance() {
+        let wl = wl();
+        for b in bsdfs() {
+            let wo = Vec3::new(0.1, -0.4, 0.9).normalize();
+            let albedo = integrate_sphere(|wi| b.eval(wo, wi, &wl, TransportMode::Radiance)[0]);
+            assert!((albedo - 0.7).abs() < 2e-3, "{albedo}");
+        }
+    }
+
+    #[test]
+    fn one_sided_and_two_sided() {
+        let wl = wl();
+        let [one, two]: [Bsdf; 2] = bsdfs().try_into().unwrap();
+        let (wo, wi) = (Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8));
+        assert!(one.eval(wo, wi, &wl, TransportMode::Radiance).is_black());
+        assert!(one
+            .sample(wo, 0.5, Vec2::splat(0.3), &wl, TransportMode::Radiance)
+            .is_none());
+        assert!(
+            (two.eval(wo, wi, &wl, TransportMode::Radiance)[0] - 0.7 * 0.8 / std::f32::consts::PI)
+                .abs()
+                < 1e-6
+        );
+        let s = two
+            .sample(wo, 0.5, Vec2::splat(0.3), &wl, TransportMode::Radiance)
+            .unwrap();
+        assert!(s.wi.z < 0.0);
+    }
+}

@@ -1,0 +1,139 @@
+//! Integrators: estimators of the radiance arriving along a camera ray.
+
+mod ao;
+mod direct;
+mod path;
+
+use crate::geometry::Ray;
+use crate::sampler::Sampler;
+use crate::scene::Scene;
+use crate::spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// The integrators of turbid, with Mitsuba 3's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Integrator {
+    /// Unidirectional path tracing with next-event estimation and MIS (Mitsuba's `path`).
+    Path {
+        /// Longest path in segments (1: emitters seen directly, 2: direct lighting);
+        /// `u32::MAX` for no limit (Mitsuba's −1).
+        max_depth: u32,
+        /// Depth from which Russian roulette is played.
+        rr_depth: u32,
+        /// Emitters seen directly by the camera are black.
+        hide_emitters: bool,
+    },
+    /// Direct illumination by emitter and BSDF sampling combined with MIS (the lecture's soft
+    /// shadows; Mitsuba's `direct`).
+    Direct {
+        /// Light samples per shading point.
+        emitter_samples: u32,
+        /// BSDF samples per shading point.
+        bsdf_samples: u32,
+        /// Emitters seen directly by the camera are black.
+        hide_emitters: bool,
+    },
+    /// Ambient occlusion: the surface's diffuse albedo under a white (D65) sky, times the
+    /// cosine-weighted fraction of the hemisphere that is unoccluded within `ray_length`.
+    Ao {
+        /// Occlusion rays per shading point.
+        shading_samples: u32,
+        /// Longest occlusion ray (scene units).
+        ray_length: f32,
+    },
+}
+
+impl Integrator {
+    /// Mitsuba's `path` with its defaults (max_depth −1, rr_depth 5).
+    pub fn path_default() -> Self {
+        Integrator::Path {
+            max_depth: u32::MAX,
+            rr_depth: 5,
+            hide_emitters: false,
+        }
+    }
+
+    /// Radiance along `ray` at the wavelengths `wl`.
+    #[inline]
+    pub fn li(
+        &self,
+        scene: &Scene,
+        ray: Ray,
+        wl: &SampledWavelengths,
+        sampler: &mut Sampler,
+    ) -> SampledSpectrum {
+        match *self {
+            Integrator::Path {
+                max_depth,
+                rr_depth,
+                hide_emitters,
+            } => path::li(scene, ray, wl, sampler, max_depth, rr_depth, hide_emitters),
+            Integrator::Direct {
+                emitter_samples,
+                bsdf_samples,
+                hide_emitters,
+            } => direct::li(
+                scene,
+                ray,
+                wl,
+                sampler,
+                emitter_samples,
+                bsdf_samples,
+                hide_emitters,
+            ),
+            Integrator::Ao {
+                shading_samples,
+                ray_length,
+            } => ao::li(scene, ray, wl, sampler, shading_samples, ray_length),
+        }
+    }
+}
+
+/// Radiance that light `light` emits towards a ray that hit its shape or left the scene,
+/// weighted by MIS against light sampling from `prev_p`; `prev_bsdf_pdf` is the density with
+/// which the ray's direction was sampled (None: a camera ray or a delta lobe, no MIS).
+#[inline]
+fn emitted(
+    scene: &Scene,
+    ray: &Ray,
+    hit: Option<&crate::scene::SurfaceInteraction>,
+    wl: &SampledWavelengths,
+    prev_p: glam::Vec3,
+    prev_bsdf_pdf: Option<f32>,
+) -> SampledSpectrum {
+    use crate::sampling::power_heuristic;
+    let mut l = SampledSpectrum::zero();
+    match hit {
+        Some(si) => {
+            if let Some(li) = scene.shapes[si.shape as usize].light {
+                let le = scene.lights[li as usize].eval_area(si.sp.n, -ray.d, wl);
+                if !le.is_black() {
+                    let w = match prev_bsdf_pdf {
+                        None => 1.0,
+                        Some(pdf) => power_heuristic(
+                            pdf,
+                            scene.light_pdf(li, prev_p, ray.d, si.sp.p, si.sp.n),
+                        ),
+                    };
+                    l += le * w;
+                }
+            }
+        }
+        None => {
+            for &li in &scene.infinite_lights {
+                let le = scene.lights[li as usize].eval_infinite(ray.d, wl);
+                if le.is_black() {
+                    continue;
+                }
+                let w = match prev_bsdf_pdf {
+                    None => 1.0,
+                    Some(pdf) => power_heuristic(
+                        pdf,
+                        scene.light_pdf(li, prev_p, ray.d, glam::Vec3::ZERO, glam::Vec3::ZERO),
+                    ),
+                };
+                l += le * w;
+            }
+        }
+    }
+    l
+}

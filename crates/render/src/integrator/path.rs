@@ -1,0 +1,92 @@
+//! Mitsuba 3's `path` integrator: the same loop, depth rule and Russian roulette, so that images
+//! agree where paths are truncated.
+
+use super::emitted;
+use crate::bsdf::TransportMode;
+use crate::geometry::Ray;
+use crate::sampler::Sampler;
+use crate::sampling::power_heuristic;
+use crate::scene::Scene;
+use crate::spectrum::{SampledSpectrum, SampledWavelengths};
+
+pub(super) fn li(
+    scene: &Scene,
+    mut ray: Ray,
+    wl: &SampledWavelengths,
+    sampler: &mut Sampler,
+    max_depth: u32,
+    rr_depth: u32,
+    hide_emitters: bool,
+) -> SampledSpectrum {
+    let mut l = SampledSpectrum::zero();
+    let mut throughput = SampledSpectrum::one();
+    let mut eta = 1.0f32;
+    let mut depth = 0u32;
+    let mut prev_p = ray.o;
+    let mut prev_pdf: Option<f32> = None;
+    loop {
+        let hit = scene.intersect(&ray);
+        let si = hit.map(|h| scene.interaction(&ray, &h));
+        if !(hide_emitters && depth == 0) {
+            l += throughput * emitted(scene, &ray, si.as_ref(), wl, prev_p, prev_pdf);
+        }
+        let Some(si) = si else { break };
+        // Mitsuba: a path of max_depth segments ends at its max_depth-th vertex.
+        if depth.saturating_add(1) >= max_depth {
+            break;
+        }
+        let bsdf = &scene.bsdfs[scene.shapes[si.shape as usize].bsdf as usize];
+        let wo = si.frame.to_local(-ray.d);
+
+        // Next-event estimation (the same sample dimensions whatever happens).
+        let u_light = sampler.next_1d();
+        let u_pos = sampler.next_2d();
+        if bsdf.is_smooth() {
+            if let Some((_, ls)) = scene.sample_light(si.sp.p, u_light, u_pos, wl) {
+                let wi = si.frame.to_local(ls.wi);
+                let f = bsdf.eval(wo, wi, wl, TransportMode::Radiance);
+                if ls.pdf > 0.0
+                    && !f.is_black()
+                    && !ls.value.is_black()
+                    && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist))
+                {
+                    let w = if ls.delta {
+                        1.0
+                    } else {
+                        power_heuristic(ls.pdf, bsdf.pdf(wo, wi))
+                    };
+                    l += throughput * f * ls.value * (w / ls.pdf);
+                }
+            }
+        }
+
+        // BSDF sampling.
+        let u_lobe = sampler.next_1d();
+        let u_dir = sampler.next_2d();
+        let u_rr = sampler.next_1d();
+        let Some(bs) = bsdf.sample(wo, u_lobe, u_dir, wl, TransportMode::Radiance) else {
+            break;
+        };
+        throughput *= bs.weight;
+        eta *= bs.eta;
+        prev_p = si.sp.p;
+        prev_pdf = if bs.delta { None } else { Some(bs.pdf) };
+        ray = si.spawn_ray(si.frame.to_world(bs.wi));
+        depth += 1;
+
+        // Russian roulette, Mitsuba 3's rule: from rr_depth on, survive with
+        // q = min(max(throughput)·η², 0.95).
+        let t_max = throughput.max_value();
+        if depth >= rr_depth {
+            let q = (t_max * eta * eta).min(0.95);
+            if u_rr >= q {
+                break;
+            }
+            throughput /= q;
+        }
+        if t_max <= 0.0 || !t_max.is_finite() {
+            break;
+        }
+    }
+    l
+}

@@ -1,0 +1,317 @@
+//! The scene: shapes in one BVH, their BSDFs, and the lights with a power-based light sampler.
+//! Immutable once built and shared by reference across render threads.
+
+use crate::bsdf::Bsdf;
+use crate::geometry::{
+    intersect_triangle, offset_ray_origin, Aabb, Bvh, Frame, Ray, SurfacePoint, WatertightRay,
+};
+use crate::light::{Light, LightSample, SceneSphere};
+use crate::sampling::Distribution1D;
+use crate::shape::{Geometry, Shape};
+use crate::spectrum::SampledWavelengths;
+use glam::{Vec2, Vec3};
+
+/// A primitive in BVH leaf order.
+#[derive(Clone, Copy, Debug)]
+struct Prim {
+    shape: u32,
+    /// Triangle index within a mesh (0 for analytic shapes).
+    index: u32,
+    is_triangle: bool,
+}
+
+/// The closest hit of a ray.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    /// Distance along the ray (in units of the ray direction's length).
+    pub t: f32,
+    /// Index of the shape hit.
+    pub shape: u32,
+    /// Triangle index for meshes.
+    pub prim: u32,
+    /// Barycentric coordinates for triangles.
+    pub b: [f32; 3],
+}
+
+/// Local surface data at a hit, with the shading frame.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceInteraction {
+    /// Position, normals and uv.
+    pub sp: SurfacePoint,
+    /// Shading frame around `sp.ns`.
+    pub frame: Frame,
+    /// Index of the shape.
+    pub shape: u32,
+    /// Distance from the ray origin.
+    pub t: f32,
+}
+
+impl SurfaceInteraction {
+    /// A ray leaving the surface in world direction `d`, offset to avoid self-intersection.
+    #[inline]
+    pub fn spawn_ray(&self, d: Vec3) -> Ray {
+        Ray::new(offset_ray_origin(self.sp.p, self.sp.n, d), d)
+    }
+    /// A shadow ray towards a point at distance `dist` along unit direction `d`; its `t_max`
+    /// stops just short of the target.
+    #[inline]
+    pub fn spawn_ray_to(&self, d: Vec3, dist: f32) -> Ray {
+        let o = offset_ray_origin(self.sp.p, self.sp.n, d);
+        let remaining = if dist.is_finite() {
+            (dist - (o - self.sp.p).length()) * (1.0 - 1e-4)
+        } else {
+            f32::INFINITY
+        };
+        Ray {
+            o,
+            d,
+            t_max: remaining,
+        }
+    }
+}
+
+/// Why a scene cannot be built.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("shape {shape} refers to BSDF {bsdf}, but there are {count}")]
+    BadBsdf {
+        shape: usize,
+        bsdf: u32,
+        count: usize,
+    },
+    #[error("light {light} refers to shape {shape}, but there are {count}")]
+    BadLightShape {
+        light: usize,
+        shape: u32,
+        count: usize,
+    },
+}
+
+/// A renderable scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The shapes.
+    pub shapes: Vec<Shape>,
+    /// The BSDFs shapes refer to.
+    pub bsdfs: Vec<Bsdf>,
+    /// All lights.
+    pub lights: Vec<Light>,
+    /// Indices of the lights at infinity.
+    pub infinite_lights: Vec<u32>,
+    /// Bounds of all shapes.
+    pub bounds: Aabb,
+    /// Bounding sphere of the scene (for lights at infinity).
+    pub sphere: SceneSphere,
+    bvh: Bvh,
+    prims: Vec<Prim>,
+    tris: Vec<[Vec3; 3]>,
+    light_distribution: Distribution1D,
+}
+
+impl Scene {
+    /// Builds the BVH (in parallel) and the light sampler. Area lights must name their shape,
+    /// and such shapes must point back to them through [`Shape::light`].
+    pub fn new(
+        mut shapes: Vec<Shape>,
+        bsdfs: Vec<Bsdf>,
+        lights: Vec<Light>,
+    ) -> Result<Self, SceneError> {
+        for (i, s) in shapes.iter().enumerate() {
+            if s.bsdf as usize >= bsdfs.len() {
+                return Err(SceneError::BadBsdf {
+                    shape: i,
+                    bsdf: s.bsdf,
+                    count: bsdfs.len(),
+                });
+            }
+        }
+        for (i, l) in lights.iter().enumerate() {
+            if let Light::Area { shape, .. } = l {
+                if *shape as usize >= shapes.len() {
+                    return Err(SceneError::BadLightShape {
+                        light: i,
+                        shape: *shape,
+                        count: shapes.len(),
+                    });
+                }
+                if let Geometry::Mesh(m) = &mut shapes[*shape as usize].geometry {
+                    m.prepare_sampling();
+                }
+            }
+        }
+        let mut all = Vec::new();
+        let mut bounds = Vec::new();
+        for (si, s) in shapes.iter().enumerate() {
+            let tri = matches!(s.geometry, Geometry::Mesh(_));
+            for i in 0..s.primitive_count() {
+                all.push(Prim {
+                    shape: si as u32,
+                    index: i as u32,
+                    is_triangle: tri,
+                });
+                bounds.push(s.primitive_bounds(i));
+            }
+        }
+        let bvh = Bvh::build(&bounds);
+        let prims: Vec<Prim> = bvh.prim_order.iter().map(|&i| all[i as usize]).collect();
+        let tris = prims
+            .iter()
+            .map(|p| match &shapes[p.shape as usize].geometry {
+                Geometry::Mesh(m) => m.triangle(p.index as usize),
+                _ => [Vec3::ZERO; 3],
+            })
+            .collect();
+        let scene_bounds = bvh.bounds();
+        let (center, radius) = if scene_bounds.is_empty() {
+            (Vec3::ZERO, 1.0)
+        } else {
+            scene_bounds.bounding_sphere()
+        };
+        let sphere = SceneSphere {
+            center,
+            radius: radius.max(1e-3),
+        };
+        let powers: Vec<f32> = lights
+            .iter()
+            .map(|l| l.power(&shapes, sphere).max(0.0))
+            .collect();
+        let light_distribution = if powers.iter().any(|&p| p > 0.0 && p.is_finite()) {
+            Distribution1D::new(
+                &powers
+                    .iter()
+                    .map(|&p| if p.is_finite() { p } else { 0.0 })
+                    .collect::<Vec<_>>(),
+            )
+        } else {
+            Distribution1D::new(&vec![1.0; lights.len().max(1)])
+        };
+        let infinite_lights = lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.is_infinite())
+            .map(|(i, _)| i as u32)
+            .collect();
+        Ok(Self {
+            shapes,
+            bsdfs,
+            lights,
+            infinite_lights,
+            bounds: scene_bounds,
+            sphere,
+            bvh,
+            prims,
+            tris,
+            light_distribution,
+        })
+    }
+
+    /// Number of primitives (triangles and analytic shapes).
+    pub fn primitive_count(&self) -> usize {
+        self.prims.len()
+    }
+
+    /// Closest hit along `ray` within (0, ray.t_max).
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let wr = WatertightRay::new(ray.o, ray.d);
+        let mut best: Option<Hit> = None;
+        self.bvh.traverse(ray.o, ray.d, ray.t_max, |slot, t_max| {
+            let prim = self.prims[slot as usize];
+            if prim.is_triangle {
+                let [a, b, c] = self.tris[slot as usize];
+                if let Some(h) = intersect_triangle(&wr, a, b, c, *t_max) {
+                    *t_max = h.t;
+                    best = Some(Hit {
+                        t: h.t,
+                        shape: prim.shape,
+                        prim: prim.index,
+                        b: h.b,
+                    });
+                }
+            } else if let Some(t) = self.intersect_analytic(prim.shape, ray.o, ray.d, *t_max) {
+                *t_max = t;
+                best = Some(Hit {
+                    t,
+                    shape: prim.shape,
+                    prim: 0,
+                    b: [0.0; 3],
+                });
+            }
+        });
+        best
+    }
+
+    /// True when something blocks `ray` within (0, ray.t_max).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        let wr = WatertightRay::new(ray.o, ray.d);
+        self.bvh.any_hit(ray.o, ray.d, ray.t_max, |slot, t_max| {
+            let prim = self.prims[slot as usize];
+            if prim.is_triangle {
+                let [a, b, c] = self.tris[slot as usize];
+                intersect_triangle(&wr, a, b, c, t_max).is_some()
+            } else {
+                self.intersect_analytic(prim.shape, ray.o, ray.d, t_max)
+                    .is_some()
+            }
+        })
+    }
+
+    #[inline]
+    fn intersect_analytic(&self, shape: u32, o: Vec3, d: Vec3, t_max: f32) -> Option<f32> {
+        match &self.shapes[shape as usize].geometry {
+            Geometry::Sphere(s) => s.intersect(o, d, t_max),
+            Geometry::Disk(k) => k.intersect(o, d, t_max),
+            Geometry::Mesh(_) => None,
+        }
+    }
+
+    /// Surface data at a hit of `ray`.
+    pub fn interaction(&self, ray: &Ray, hit: &Hit) -> SurfaceInteraction {
+        let shape = &self.shapes[hit.shape as usize];
+        let p = ray.at(hit.t);
+        let sp = match &shape.geometry {
+            Geometry::Mesh(m) => m.surface_point(hit.prim as usize, hit.b),
+            Geometry::Sphere(s) => s.surface_point(p),
+            Geometry::Disk(k) => k.surface_point(p),
+        };
+        SurfaceInteraction {
+            sp,
+            frame: Frame::from_normal(sp.ns),
+            shape: hit.shape,
+            t: hit.t,
+        }
+    }
+
+    /// Chooses a light in proportion to its power and samples a direction towards it from `r`.
+    /// The returned pdf includes the selection probability.
+    #[inline]
+    pub fn sample_light(
+        &self,
+        r: Vec3,
+        u_select: f32,
+        u: Vec2,
+        wl: &SampledWavelengths,
+    ) -> Option<(u32, LightSample)> {
+        if self.lights.is_empty() {
+            return None;
+        }
+        let (i, pmf) = self.light_distribution.sample_discrete(u_select);
+        let mut s = self.lights[i].sample(&self.shapes, self.sphere, r, u, wl)?;
+        s.pdf *= pmf;
+        Some((i as u32, s))
+    }
+
+    /// Probability of choosing light `i`.
+    #[inline]
+    pub fn light_pmf(&self, i: u32) -> f32 {
+        self.light_distribution.pmf(i as usize)
+    }
+
+    /// Density (selection included) of [`Self::sample_light`] producing direction `wi` from `r`
+    /// towards light `i`, reaching it at `p` with normal `n` (area lights).
+    #[inline]
+    pub fn light_pdf(&self, i: u32, r: Vec3, wi: Vec3, p: Vec3, n: Vec3) -> f32 {
+        self.lights[i as usize].pdf(&self.shapes, r, wi, p, n) * self.light_pmf(i)
+    }
+}

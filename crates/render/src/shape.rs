@@ -1,0 +1,170 @@
+//! Shapes: the geometry a scene is made of, with its BSDF and emitter.
+
+use crate::geometry::{Aabb, Disk, Sphere, SurfacePoint, TriangleMesh};
+use glam::{Vec2, Vec3};
+
+/// Geometry of a shape.
+#[derive(Clone, Debug)]
+pub enum Geometry {
+    /// A triangle mesh (also Mitsuba's `rectangle` and `cube`).
+    Mesh(TriangleMesh),
+    /// An analytic sphere.
+    Sphere(Sphere),
+    /// An analytic disk.
+    Disk(Disk),
+}
+
+/// A shape of the scene.
+#[derive(Clone, Debug)]
+pub struct Shape {
+    /// Its geometry.
+    pub geometry: Geometry,
+    /// Index into [`crate::scene::Scene::bsdfs`].
+    pub bsdf: u32,
+    /// Index into [`crate::scene::Scene::lights`] when the shape emits (an `area` emitter).
+    pub light: Option<u32>,
+}
+
+impl Shape {
+    /// Number of primitives the shape contributes to the BVH.
+    pub fn primitive_count(&self) -> usize {
+        match &self.geometry {
+            Geometry::Mesh(m) => m.triangle_count(),
+            Geometry::Sphere(_) | Geometry::Disk(_) => 1,
+        }
+    }
+
+    /// Bounds of primitive `i`.
+    pub fn primitive_bounds(&self, i: usize) -> Aabb {
+        match &self.geometry {
+            Geometry::Mesh(m) => m.triangle_bounds(i),
+            Geometry::Sphere(s) => Aabb {
+                min: s.center - Vec3::splat(s.radius),
+                max: s.center + Vec3::splat(s.radius),
+            },
+            Geometry::Disk(d) => {
+                let mut b = Aabb::EMPTY;
+                for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+                    b.grow(d.to_world.point(Vec3::new(x, y, 0.0)));
+                }
+                b
+            }
+        }
+    }
+
+    /// Total surface area.
+    pub fn area(&self) -> f32 {
+        match &self.geometry {
+            Geometry::Mesh(m) => m.area(),
+            Geometry::Sphere(s) => s.area(),
+            Geometry::Disk(d) => d.area(),
+        }
+    }
+
+    /// A point distributed uniformly over the surface (pdf 1/area).
+    pub fn sample_area(&self, u: Vec2) -> SurfacePoint {
+        match &self.geometry {
+            Geometry::Mesh(m) => m.sample_area(u),
+            Geometry::Sphere(s) => s.sample_area(u),
+            Geometry::Disk(d) => d.sample_area(u),
+        }
+    }
+
+    /// Samples a point as seen from `r`: by solid angle for spheres, by area otherwise.
+    /// Returns the point and the solid-angle density of the direction towards it.
+    pub fn sample_from(&self, r: Vec3, u: Vec2) -> Option<(SurfacePoint, f32)> {
+        if let Geometry::Sphere(s) = &self.geometry {
+            return s.sample_solid_angle(r, u);
+        }
+        let sp = self.sample_area(u);
+        let w = sp.p - r;
+        let dist2 = w.length_squared();
+        let cos = sp.n.dot(w).abs() / dist2.sqrt();
+        if dist2 == 0.0 || cos == 0.0 {
+            return None;
+        }
+        Some((sp, dist2 / (cos * self.area())))
+    }
+
+    /// Solid-angle density of [`Self::sample_from`] for the direction `wi` (unit) from `r`
+    /// that reaches the surface at `p` with geometric normal `n`.
+    pub fn pdf_from(&self, r: Vec3, p: Vec3, n: Vec3, wi: Vec3) -> f32 {
+        if let Geometry::Sphere(s) = &self.geometry {
+            return s.pdf_solid_angle(r, p, wi);
+        }
+        let cos = n.dot(wi).abs();
+        if cos == 0.0 {
+            return 0.0;
+        }
+        (p - r).length_squared() / (cos * self.area())
+    }
+}
+
+/// Mitsuba's `rectangle`: [−1, 1]² in the z = 0 plane, normal +z, uv from (0, 0) to (1, 1).
+pub fn rectangle_vertices() -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec2>, Vec<[u32; 3]>) {
+    let p = vec![
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    ];
+    let uv = vec![
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(1.0, 1.0),
+        Vec2::new(0.0, 1.0),
+    ];
+    (p, vec![Vec3::Z; 4], uv, vec![[0, 1, 2], [2, 3, 0]])
+}
+
+/// Mitsuba's `cube`: [−1, 1]³ with outward face normals, 24 vertices (flat faces).
+pub fn cube_vertices() -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec2>, Vec<[u32; 3]>) {
+    let (mut p, mut n, mut uv, mut idx) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let mut normal = Vec3::ZERO;
+            normal[axis] = sign;
+            // Two tangents such that (t1 × t2) = normal.
+            let mut t1 = Vec3::ZERO;
+            t1[(axis + 1) % 3] = 1.0;
+            let mut t2 = normal.cross(t1);
+            if t1.cross(t2).dot(normal) < 0.0 {
+                t2 = -t2;
+            }
+            let base = p.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                p.push(normal + a * t1 + b * t2);
+                n.push(normal);
+                uv.push(Vec2::new(0.5 * (a + 1.0), 0.5 * (b + 1.0)));
+            }
+            idx.push([base, base + 1, base + 2]);
+            idx.push([base + 2, base + 3, base]);
+        }
+    }
+    (p, n, uv, idx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cube_faces_point_outwards() {
+        let (p, _, _, idx) = cube_vertices();
+        for t in idx {
+            let [a, b, c] = t.map(|i| p[i as usize]);
+            let n = (b - a).cross(c - a);
+            let centre = (a + b + c) / 3.0;
+            assert!(n.dot(centre) > 0.0);
+        }
+    }
+
+    #[test]
+    fn rectangle_faces_plus_z() {
+        let (p, _, _, idx) = rectangle_vertices();
+        for t in idx {
+            let [a, b, c] = t.map(|i| p[i as usize]);
+            assert!((b - a).cross(c - a).z > 0.0);
+        }
+    }
+}
