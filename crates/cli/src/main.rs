@@ -1,0 +1,38 @@
+//! The `turbid` command line.
+
+mod mie_cmd;
+mod render_cmd;
+
+use clap::{Parser, Subcommand};
+
+/// turbid: a physically based spectral renderer for water, ice, glass and milk-like media.
+///
+/// Scenes are Mitsuba 3 XML files. Start with
+///   turbid render examples/cbox-bunny/scene.xml -o cbox.png
+/// and see `turbid render --help` for the options.
+#[derive(Parser)]
+#[command(name = "turbid", version, verbatim_doc_comment)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a Mitsuba 3 XML scene to an EXR or PNG image.
+    Render(render_cmd::RenderArgs),
+    /// Lorenz-Mie scattering of a sphere or a particle population.
+    Mie(mie_cmd::MieArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(a) => render_cmd::run(a),
+        Command::Mie(a) => mie_cmd::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}

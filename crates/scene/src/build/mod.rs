@@ -1,0 +1,266 @@
+//! Turns a parsed Mitsuba 3 scene tree into a [`turbid_render::scene::Scene`] and
+//! [`turbid_render::render::RenderSettings`].
+//!
+//! Each plugin builder reads its parameters through the tree's typed queries; whatever no
+//! builder read is reported afterwards as an unknown parameter (an error, or a warning when
+//! [`BuildOptions::lenient`] is set), with file, line, plugin and parameter.
+
+mod emitter;
+mod sensor;
+mod shape;
+pub mod spectrum;
+
+use crate::xml::{self, Object, ObjectId, SceneTree, Tag, XmlError};
+use std::collections::HashMap;
+use std::path::Path;
+use turbid_render::bsdf::Bsdf;
+use turbid_render::geometry::Transform;
+use turbid_render::integrator::Integrator;
+use turbid_render::light::Light;
+use turbid_render::render::RenderSettings;
+use turbid_render::scene::Scene;
+use turbid_render::shape::Shape;
+
+pub use spectrum::SpectrumUse;
+
+/// Options of the scene builder.
+#[derive(Clone, Debug, Default)]
+pub struct BuildOptions {
+    /// Unknown parameters are warnings instead of errors.
+    pub lenient: bool,
+}
+
+/// A loaded scene, ready to render.
+#[derive(Debug)]
+pub struct LoadedScene {
+    /// The geometry, materials and lights.
+    pub scene: Scene,
+    /// Camera, film, sampler and integrator.
+    pub settings: RenderSettings,
+    /// Problems that did not stop loading (unknown parameters under `lenient`).
+    pub warnings: Vec<XmlError>,
+}
+
+/// Shared state of one build: the tree and what was built from its objects so far.
+pub(crate) struct Ctx<'a> {
+    pub tree: &'a SceneTree,
+    pub bsdfs: Vec<Bsdf>,
+    bsdf_ids: HashMap<ObjectId, u32>,
+    pub shapes: Vec<Shape>,
+    pub lights: Vec<Light>,
+}
+
+/// Reads and builds the scene file `path` with the `-D` style `defines`.
+pub fn load_scene(
+    path: &Path,
+    defines: &[(String, String)],
+    options: &BuildOptions,
+) -> Result<LoadedScene, XmlError> {
+    let tree = xml::load_file(path, defines)?;
+    build_scene(&tree, options)
+}
+
+/// Builds a parsed scene tree.
+pub fn build_scene(tree: &SceneTree, options: &BuildOptions) -> Result<LoadedScene, XmlError> {
+    let root = tree.root_object();
+    if root.tag != Tag::Scene {
+        return Err(root.error("the root element must be <scene>"));
+    }
+    let mut ctx = Ctx {
+        tree,
+        bsdfs: Vec::new(),
+        bsdf_ids: HashMap::new(),
+        shapes: Vec::new(),
+        lights: Vec::new(),
+    };
+    let mut integrator: Option<Integrator> = None;
+    let mut sensor: Option<&Object> = None;
+    for child in &root.children {
+        let obj = tree.object(child.object);
+        match obj.tag {
+            Tag::Shape => shape::build_shape(&mut ctx, obj)?,
+            Tag::Emitter => {
+                let light = emitter::build_emitter(&ctx, obj, None)?;
+                ctx.lights.push(light);
+            }
+            Tag::Bsdf => {
+                // Declared for later <ref>s: built (and checked) now, shared where used.
+                ctx.bsdf(child.object)?;
+            }
+            Tag::Integrator => {
+                if integrator.is_some() {
+                    return Err(obj.error("the scene has more than one integrator"));
+                }
+                integrator = Some(build_integrator(obj)?);
+            }
+            Tag::Sensor => {
+                if sensor.is_some() {
+                    return Err(
+                        obj.error("the scene has more than one sensor (turbid renders one)")
+                    );
+                }
+                sensor = Some(obj);
+            }
+            other => {
+                return Err(XmlError::at(
+                    child.loc.clone(),
+                    None,
+                    None,
+                    format!("a <{other}> cannot appear directly in the scene"),
+                ))
+            }
+        }
+    }
+    let sensor = sensor.ok_or_else(|| root.error("the scene has no <sensor>"))?;
+    let (camera, film, sampler) = sensor::build_sensor(&ctx, sensor)?;
+    let integrator = integrator.unwrap_or_else(Integrator::path_default);
+
+    let mut warnings = Vec::new();
+    for e in tree.check_unused() {
+        if options.lenient {
+            warnings.push(e);
+        } else {
+            return Err(e);
+        }
+    }
+    let Ctx {
+        bsdfs,
+        shapes,
+        lights,
+        ..
+    } = ctx;
+    let scene = Scene::new(shapes, bsdfs, lights).map_err(|e| root.error(e.to_string()))?;
+    let integrator = match integrator {
+        Integrator::Ao {
+            shading_samples,
+            ray_length,
+        } if ray_length <= 0.0 => {
+            // Mitsuba 0.6's automatic length: half the radius of the scene's bounding sphere.
+            Integrator::Ao {
+                shading_samples,
+                ray_length: 0.5 * scene.sphere.radius,
+            }
+        }
+        i => i,
+    };
+    Ok(LoadedScene {
+        scene,
+        settings: RenderSettings {
+            camera,
+            film,
+            sampler,
+            integrator,
+        },
+        warnings,
+    })
+}
+
+/// A `to_world` property as a render transform (an error if it is singular or not finite).
+pub(crate) fn to_world(obj: &Object, name: &str) -> Result<Transform, XmlError> {
+    let m = obj.transform_or_identity(name)?;
+    let f = m.as_mat4();
+    if !f.is_finite() {
+        return Err(obj.param_error(name, "the transform is not finite"));
+    }
+    Transform::new(f).ok_or_else(|| obj.param_error(name, "the transform is singular"))
+}
+
+/// A non-negative integer parameter.
+pub(crate) fn count(obj: &Object, name: &str, default: i64, max: i64) -> Result<u32, XmlError> {
+    let v = obj.integer_or(name, default)?;
+    if v < 0 || v > max {
+        return Err(obj.param_error(name, format!("{v} must lie in 0..={max}")));
+    }
+    Ok(v as u32)
+}
+
+fn build_integrator(obj: &Object) -> Result<Integrator, XmlError> {
+    let depth = |name: &str, default: i64| -> Result<u32, XmlError> {
+        let v = obj.integer_or(name, default)?;
+        match v {
+            -1 => Ok(u32::MAX),
+            v if v >= 0 && v < i64::from(u32::MAX) => Ok(v as u32),
+            v => Err(obj.param_error(name, format!("{v} must be −1 (no limit) or non-negative"))),
+        }
+    };
+    Ok(match obj.plugin.as_str() {
+        "path" => {
+            let rr_depth = depth("rr_depth", 5)?;
+            if rr_depth == 0 {
+                return Err(obj.param_error("rr_depth", "must be at least 1"));
+            }
+            Integrator::Path {
+                max_depth: depth("max_depth", -1)?,
+                rr_depth,
+                hide_emitters: obj.boolean_or("hide_emitters", false)?,
+            }
+        }
+        "direct" => {
+            let shading = count(obj, "shading_samples", 1, 1 << 16)?;
+            Integrator::Direct {
+                emitter_samples: count(obj, "emitter_samples", i64::from(shading), 1 << 16)?,
+                bsdf_samples: count(obj, "bsdf_samples", i64::from(shading), 1 << 16)?,
+                hide_emitters: obj.boolean_or("hide_emitters", false)?,
+            }
+        }
+        "ao" => {
+            let ray_length = obj.float_or("ray_length", -1.0)?;
+            if ray_length.is_nan() {
+                return Err(obj.param_error("ray_length", "is NaN"));
+            }
+            Integrator::Ao {
+                shading_samples: count(obj, "shading_samples", 1, 1 << 16)?.max(1),
+                ray_length: ray_length as f32,
+            }
+        }
+        other => {
+            return Err(obj.error(format!(
+                "unknown integrator plugin \"{other}\" (turbid offers path, direct, ao)"
+            )))
+        }
+    })
+}
+
+impl Ctx<'_> {
+    /// Builds (once per object) a BSDF and returns its index.
+    pub(crate) fn bsdf(&mut self, id: ObjectId) -> Result<u32, XmlError> {
+        if let Some(&i) = self.bsdf_ids.get(&id) {
+            return Ok(i);
+        }
+        let b = self.build_bsdf(self.tree.object(id))?;
+        let i = self.bsdfs.len() as u32;
+        self.bsdfs.push(b);
+        self.bsdf_ids.insert(id, i);
+        Ok(i)
+    }
+
+    fn build_bsdf(&self, obj: &Object) -> Result<Bsdf, XmlError> {
+        match obj.plugin.as_str() {
+            "diffuse" => {
+                let reflectance = spectrum::spectrum(
+                    self,
+                    obj,
+                    "reflectance",
+                    SpectrumUse::Albedo,
+                    Some(turbid_render::spectrum::Spectrum::Constant(0.5)),
+                )?
+                .unwrap();
+                Ok(Bsdf::Diffuse { reflectance })
+            }
+            "twosided" => {
+                let inner: Vec<_> = obj
+                    .children
+                    .iter()
+                    .filter(|c| self.tree.object(c.object).tag == Tag::Bsdf)
+                    .collect();
+                match inner.as_slice() {
+                    [one] => Ok(Bsdf::TwoSided(Box::new(self.build_bsdf(self.tree.object(one.object))?))),
+                    _ => Err(obj.error("twosided needs exactly one nested <bsdf> (turbid does not support a different back BSDF yet)")),
+                }
+            }
+            other => Err(obj.error(format!(
+                "unknown bsdf plugin \"{other}\" (turbid offers diffuse, twosided)"
+            ))),
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! The `perspective` sensor with its `hdrfilm`, `rfilter` and sampler.
+
+use super::{count, to_world, Ctx};
+use crate::xml::{Object, Tag, XmlError};
+use glam::UVec2;
+use turbid_render::camera::{FovAxis, PerspectiveCamera};
+use turbid_render::film::{FilmSpec, Filter};
+use turbid_render::render::SamplerSpec;
+
+/// Largest accepted film edge, in pixels.
+const MAX_FILM_EDGE: i64 = 1 << 15;
+
+fn build_filter(obj: &Object) -> Result<Filter, XmlError> {
+    let positive = |name: &str, default: f64| -> Result<f32, XmlError> {
+        let v = obj.float_or(name, default)?;
+        if !(v > 0.0 && v <= 16.0) {
+            return Err(obj.param_error(name, format!("{v} must lie in (0, 16]")));
+        }
+        Ok(v as f32)
+    };
+    Ok(match obj.plugin.as_str() {
+        "box" => Filter::Box {
+            radius: positive("radius", 0.5)?,
+        },
+        "tent" => Filter::Tent {
+            radius: positive("radius", 1.0)?,
+        },
+        "gaussian" => Filter::Gaussian {
+            stddev: positive("stddev", 0.5)?,
+        },
+        other => {
+            return Err(obj.error(format!(
+                "unknown rfilter plugin \"{other}\" (turbid offers box, tent, gaussian)"
+            )))
+        }
+    })
+}
+
+fn build_film(ctx: &Ctx, obj: &Object) -> Result<FilmSpec, XmlError> {
+    if obj.plugin != "hdrfilm" {
+        return Err(obj.error(format!(
+            "unknown film plugin \"{}\" (turbid offers hdrfilm)",
+            obj.plugin
+        )));
+    }
+    let edge = |name: &str, default: i64| -> Result<u32, XmlError> {
+        let v = obj.integer_or(name, default)?;
+        if !(1..=MAX_FILM_EDGE).contains(&v) {
+            return Err(obj.param_error(name, format!("{v} must lie in 1..={MAX_FILM_EDGE}")));
+        }
+        Ok(v as u32)
+    };
+    let (w, h) = (edge("width", 768)?, edge("height", 576)?);
+    let cx = count(obj, "crop_offset_x", 0, i64::from(w) - 1)?;
+    let cy = count(obj, "crop_offset_y", 0, i64::from(h) - 1)?;
+    let cw = count(obj, "crop_width", i64::from(w - cx), i64::from(w - cx))?;
+    let ch = count(obj, "crop_height", i64::from(h - cy), i64::from(h - cy))?;
+    if cw == 0 || ch == 0 {
+        return Err(obj.param_error(
+            if cw == 0 { "crop_width" } else { "crop_height" },
+            "the crop window is empty",
+        ));
+    }
+    // Output format parameters: turbid always writes RGB; EXRs are 32-bit float.
+    let pf = obj.string_or("pixel_format", "rgb")?;
+    if !matches!(pf, "rgb" | "rgba") {
+        return Err(obj.param_error(
+            "pixel_format",
+            format!("\"{pf}\" is not supported (rgb, rgba)"),
+        ));
+    }
+    let cf = obj.string_or("component_format", "float16")?;
+    if !matches!(cf, "float16" | "float32") {
+        return Err(obj.param_error(
+            "component_format",
+            format!("\"{cf}\" is not supported (float16, float32)"),
+        ));
+    }
+    let ff = obj.string_or("file_format", "openexr")?;
+    if !matches!(ff, "openexr" | "exr") {
+        return Err(obj.param_error(
+            "file_format",
+            format!("\"{ff}\" is not supported (openexr)"),
+        ));
+    }
+    obj.boolean_or("sample_border", false)?;
+    let mut filter = Filter::default();
+    for c in &obj.children {
+        let o = ctx.tree.object(c.object);
+        match o.tag {
+            Tag::Rfilter => filter = build_filter(o)?,
+            other => return Err(o.error(format!("a <{other}> cannot be nested in a film"))),
+        }
+    }
+    Ok(FilmSpec {
+        size: UVec2::new(w, h),
+        crop_offset: UVec2::new(cx, cy),
+        crop_size: UVec2::new(cw, ch),
+        filter,
+    })
+}
+
+fn build_sampler(obj: &Object) -> Result<SamplerSpec, XmlError> {
+    let spp = count(obj, "sample_count", 4, 1 << 24)?;
+    if spp == 0 {
+        return Err(obj.param_error("sample_count", "must be at least 1"));
+    }
+    let seed = obj.integer_or("seed", 0)?;
+    if seed < 0 {
+        return Err(obj.param_error("seed", "must not be negative"));
+    }
+    let seed = seed as u64;
+    Ok(match obj.plugin.as_str() {
+        "independent" => SamplerSpec::Independent { spp, seed },
+        // Low-discrepancy samplers of Mitsuba map to our Owen-scrambled Sobol sampler.
+        "zsobol" | "ldsampler" | "stratified" | "multijitter" | "orthogonal" => {
+            obj.boolean_or("jitter", true)?;
+            SamplerSpec::ZSobol { spp, seed }
+        }
+        other => {
+            return Err(obj.error(format!(
+                "unknown sampler plugin \"{other}\" (turbid offers independent, zsobol; ldsampler, stratified, multijitter and orthogonal use zsobol)"
+            )))
+        }
+    })
+}
+
+/// Parses Mitsuba's `focal_length` ("50mm"): the field of view of a 36 × 24 mm film's diagonal.
+fn focal_length_fov(obj: &Object) -> Result<f64, XmlError> {
+    let s = obj.string_or("focal_length", "50mm")?;
+    let num = s.trim().trim_end_matches("mm");
+    let f: f64 = num.trim().parse().map_err(|_| {
+        obj.param_error(
+            "focal_length",
+            format!("\"{s}\" is not a length like \"50mm\""),
+        )
+    })?;
+    if !(f > 0.0) {
+        return Err(obj.param_error("focal_length", "must be positive"));
+    }
+    Ok(2.0
+        * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f))
+            .atan()
+            .to_degrees())
+}
+
+pub(super) fn build_sensor(
+    ctx: &Ctx,
+    obj: &Object,
+) -> Result<(PerspectiveCamera, FilmSpec, SamplerSpec), XmlError> {
+    if obj.plugin != "perspective" {
+        return Err(obj.error(format!(
+            "unknown sensor plugin \"{}\" (turbid offers perspective)",
+            obj.plugin
+        )));
+    }
+    let mut film = None;
+    let mut sampler = None;
+    for c in &obj.children {
+        let o = ctx.tree.object(c.object);
+        match o.tag {
+            Tag::Film => film = Some(build_film(ctx, o)?),
+            Tag::Sampler => sampler = Some(build_sampler(o)?),
+            other => return Err(o.error(format!("a <{other}> in a sensor is not supported"))),
+        }
+    }
+    let film = match film {
+        Some(f) => f,
+        None => FilmSpec::new(768, 576, Filter::default()),
+    };
+    let sampler = sampler.unwrap_or(SamplerSpec::Independent { spp: 4, seed: 0 });
+    let (fov, axis) = if obj.has("fov") {
+        if obj.has("focal_length") {
+            return Err(
+                obj.param_error("focal_length", "give either fov or focal_length, not both")
+            );
+        }
+        let axis = match obj.string_or("fov_axis", "x")? {
+            "x" => FovAxis::X,
+            "y" => FovAxis::Y,
+            "diagonal" => FovAxis::Diagonal,
+            "smaller" => FovAxis::Smaller,
+            "larger" => FovAxis::Larger,
+            a => {
+                return Err(obj.param_error(
+                    "fov_axis",
+                    format!("\"{a}\" is not one of x, y, diagonal, smaller, larger"),
+                ))
+            }
+        };
+        (obj.float_or("fov", 0.0)?, axis)
+    } else {
+        (focal_length_fov(obj)?, FovAxis::Diagonal)
+    };
+    let near = obj.float_or("near_clip", 0.01)?;
+    let far = obj.float_or("far_clip", 10000.0)?;
+    let t = to_world(obj, "to_world")?;
+    let camera = PerspectiveCamera::new(t, film.size, fov as f32, axis, near as f32, far as f32)
+        .map_err(|e| {
+            let p = match e {
+                turbid_render::camera::CameraError::BadFov(_) => "fov",
+                turbid_render::camera::CameraError::BadClip { .. } => "near_clip",
+                turbid_render::camera::CameraError::BadFilm(..) => "film",
+            };
+            obj.param_error(p, e.to_string())
+        })?;
+    Ok((camera, film, sampler))
+}

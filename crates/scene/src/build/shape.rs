@@ -1,0 +1,148 @@
+//! Shape plugins: `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk`, with their BSDF and
+//! area emitter.
+
+use super::{emitter, to_world, Ctx};
+use crate::mesh::{self, MeshData};
+use crate::xml::{Object, Tag, XmlError};
+use glam::{Vec2, Vec3};
+use turbid_render::bsdf::Bsdf;
+use turbid_render::geometry::{Disk, Sphere, Transform, TriangleMesh};
+use turbid_render::shape::{cube_vertices, rectangle_vertices, Geometry, Shape};
+use turbid_render::spectrum::Spectrum;
+
+fn mesh_from_data(
+    obj: &Object,
+    data: MeshData,
+    t: &Transform,
+    face_normals: bool,
+    flip_normals: bool,
+    flip_tex: bool,
+) -> Result<TriangleMesh, XmlError> {
+    let mut data = data;
+    if face_normals {
+        data.normals = None;
+    } else if data.normals.is_none() {
+        mesh::recompute_vertex_normals(&mut data);
+    }
+    let positions = data
+        .positions
+        .iter()
+        .map(|p| Vec3::from_array(*p))
+        .collect();
+    let normals = data
+        .normals
+        .map(|n| n.iter().map(|v| Vec3::from_array(*v)).collect())
+        .unwrap_or_default();
+    let uvs = data
+        .uvs
+        .map(|uv| {
+            uv.iter()
+                .map(|v| Vec2::new(v[0], if flip_tex { 1.0 - v[1] } else { v[1] }))
+                .collect()
+        })
+        .unwrap_or_default();
+    TriangleMesh::new(positions, normals, uvs, data.indices, t, flip_normals)
+        .map_err(|e| obj.error(e.to_string()))
+}
+
+pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
+    let t = to_world(obj, "to_world")?;
+    let flip_normals = obj.boolean_or("flip_normals", false)?;
+    let geometry = match obj.plugin.as_str() {
+        "obj" | "ply" => {
+            let filename = obj.string("filename")?.ok_or_else(|| obj.param_error("filename", "a mesh needs a filename"))?;
+            let path = std::path::Path::new(filename);
+            let face_normals = obj.boolean_or("face_normals", false)?;
+            let flip_tex = obj.boolean_or("flip_tex_coords", obj.plugin == "obj")?;
+            let data = if obj.plugin == "obj" { mesh::load_obj(path, false) } else { mesh::load_ply(path) }
+                .map_err(|e| obj.param_error("filename", e.to_string()))?;
+            if data.indices.is_empty() {
+                return Err(obj.param_error("filename", format!("{} contains no triangles", path.display())));
+            }
+            Geometry::Mesh(mesh_from_data(obj, data, &t, face_normals, flip_normals, flip_tex)?)
+        }
+        "rectangle" | "cube" => {
+            let (p, n, uv, idx) = if obj.plugin == "rectangle" { rectangle_vertices() } else { cube_vertices() };
+            Geometry::Mesh(TriangleMesh::new(p, n, uv, idx, &t, flip_normals).map_err(|e| obj.error(e.to_string()))?)
+        }
+        "sphere" => {
+            let c = obj.point("center")?.unwrap_or([0.0; 3]);
+            let r = obj.float_or("radius", 1.0)?;
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(obj.param_error("radius", format!("radius {r} must be positive")));
+            }
+            // Mitsuba allows similarity transforms on spheres: translation, rotation, uniform scale.
+            let center = t.point(Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32));
+            let axes = [Vec3::X, Vec3::Y, Vec3::Z].map(|a| t.vector(a).length());
+            if (axes[0] - axes[1]).abs() > 1e-4 * axes[0] || (axes[0] - axes[2]).abs() > 1e-4 * axes[0] {
+                return Err(obj.param_error("to_world", "a sphere's transform must scale uniformly (use a mesh for ellipsoids)"));
+            }
+            Geometry::Sphere(Sphere { center, radius: r as f32 * axes[0], flip_normals })
+        }
+        "disk" => Geometry::Disk(Disk::new(t, flip_normals)),
+        other => {
+            return Err(obj.error(format!(
+                "unknown shape plugin \"{other}\" (turbid offers obj, ply, rectangle, cube, sphere, disk)"
+            )))
+        }
+    };
+
+    let mut bsdf = None;
+    let mut area = None;
+    for child in &obj.children {
+        let c = ctx.tree.object(child.object);
+        match c.tag {
+            Tag::Bsdf => {
+                if bsdf.is_some() {
+                    return Err(c.error("a shape takes one <bsdf>"));
+                }
+                bsdf = Some(ctx.bsdf(child.object)?);
+            }
+            Tag::Emitter => {
+                if area.is_some() {
+                    return Err(c.error("a shape takes one <emitter>"));
+                }
+                area = Some(c);
+            }
+            other => {
+                return Err(XmlError::at(
+                    child.loc.clone(),
+                    Some(&obj.plugin),
+                    child.name.as_deref(),
+                    format!("a <{other}> inside a shape is not supported"),
+                ))
+            }
+        }
+    }
+    let bsdf = match bsdf {
+        Some(b) => b,
+        None => {
+            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5.
+            ctx.bsdfs.push(Bsdf::Diffuse {
+                reflectance: Spectrum::Constant(0.5),
+            });
+            ctx.bsdfs.len() as u32 - 1
+        }
+    };
+    let shape_index = ctx.shapes.len() as u32;
+    let light = match area {
+        Some(e) => {
+            if e.plugin != "area" {
+                return Err(e.error(format!(
+                    "only an \"area\" emitter can be attached to a shape, not \"{}\"",
+                    e.plugin
+                )));
+            }
+            let l = emitter::build_emitter(ctx, e, Some(shape_index))?;
+            ctx.lights.push(l);
+            Some(ctx.lights.len() as u32 - 1)
+        }
+        None => None,
+    };
+    ctx.shapes.push(Shape {
+        geometry,
+        bsdf,
+        light,
+    });
+    Ok(())
+}
