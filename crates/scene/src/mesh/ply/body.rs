@@ -212,9 +212,7 @@ fn read_elements<V: Values>(
                 Kind::Scalar(t) | Kind::List(t, _) => values.min_size(t),
             })
             .sum();
-        let fits = (values.remaining() as u64 + 1)
-            .checked_div(min_bytes as u64)
-            .map_or(true, |n| el.count <= n);
+        let fits = min_bytes == 0 || el.count <= (values.remaining() as u64 + 1) / min_bytes as u64;
         if !fits {
             let remaining = values.remaining();
             return Err(err(
