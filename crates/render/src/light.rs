@@ -129,28 +129,38 @@ impl Envmap {
         }
     }
 
-    fn texel(&self, x: usize, y: usize, wl: &SampledWavelengths) -> SampledSpectrum {
-        let (c, s) = self.texels[y * self.width + x];
-        SampledSpectrum::from_fn(|i| {
-            s * sigmoid_polynomial(c, wl.lambda[i]) * cie::d65(wl.lambda[i])
-        })
-    }
-
-    /// Radiance arriving from world direction `d` (unit), bilinearly interpolated.
+    /// Radiance arriving from world direction `d` (unit). As Mitsuba 3's `envmap`: texel
+    /// columns sit at u = (i + ½)/W (periodic), rows at v = j/(H − 1) (row 0 at the zenith),
+    /// and the normalised spectra and the scales are interpolated bilinearly each on their own
+    /// before they are multiplied.
     pub fn eval(&self, d: Vec3, wl: &SampledWavelengths) -> SampledSpectrum {
         let uv = self.direction_to_uv(self.to_world.inv.transform_vector3(d).normalize());
         let x = uv.x * self.width as f32 - 0.5;
-        let y = uv.y * self.height as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
+        let y = (uv.y * (self.height - 1) as f32).clamp(0.0, (self.height - 1) as f32);
+        let x0 = x.floor();
+        let y0 = y.floor().min((self.height - 2) as f32);
         let (fx, fy) = (x - x0, y - y0);
-        let xi = |v: f32| (v as i64).rem_euclid(self.width as i64) as usize;
-        let yi = |v: f32| (v as i64).clamp(0, self.height as i64 - 1) as usize;
-        let (xa, xb, ya, yb) = (xi(x0), xi(x0 + 1.0), yi(y0), yi(y0 + 1.0));
-        let top = self.texel(xa, ya, wl) * (1.0 - fx) + self.texel(xb, ya, wl) * fx;
-        let bottom = self.texel(xa, yb, wl) * (1.0 - fx) + self.texel(xb, yb, wl) * fx;
-        (top * (1.0 - fy) + bottom * fy) * self.scale
+        let xa = (x0 as i64).rem_euclid(self.width as i64) as usize;
+        let xb = (xa + 1) % self.width;
+        let (ya, yb) = (y0 as usize, y0 as usize + 1);
+        let w = [
+            (1.0 - fx) * (1.0 - fy),
+            fx * (1.0 - fy),
+            (1.0 - fx) * fy,
+            fx * fy,
+        ];
+        let mut scale = 0.0;
+        let mut s = SampledSpectrum::zero();
+        for (k, (x, y)) in [(xa, ya), (xb, ya), (xa, yb), (xb, yb)]
+            .into_iter()
+            .enumerate()
+        {
+            let (c, sc) = self.texels[y * self.width + x];
+            scale += w[k] * sc;
+            s += SampledSpectrum::from_fn(|i| sigmoid_polynomial(c, wl.lambda[i])) * w[k];
+        }
+        s * SampledSpectrum::from_fn(|i| cie::d65(wl.lambda[i])) * (scale * self.scale)
     }
-
     /// Mitsuba 3's mapping: u = atan2(x, −z)/2π, v = acos(y)/π in the map's local frame.
     fn direction_to_uv(&self, d: Vec3) -> Vec2 {
         let mut u = d.x.atan2(-d.z) * (0.5 / PI);

@@ -114,9 +114,9 @@ pub fn render(
                     for s in 0..spp {
                         sampler.start_pixel_sample(pixel, s);
                         let pos = pixel.as_vec2() + sampler.next_2d();
-                        let wl = SampledWavelengths::sample_visible(sampler.next_1d());
+                        let mut wl = SampledWavelengths::sample_visible(sampler.next_1d());
                         let ray = settings.camera.generate_ray(pos);
-                        let l = settings.integrator.li(scene, ray, &wl, &mut sampler);
+                        let l = settings.integrator.li(scene, ray, &mut wl, &mut sampler);
                         let rgb = color::xyz_to_linear_srgb(wl.to_xyz(l));
                         if rgb.iter().all(|c| c.is_finite()) {
                             block.put(pos, rgb, &spec.filter);

@@ -48,8 +48,8 @@ fn estimate(scene: &Scene, integrator: &Integrator, ray: Ray, n: u32) -> (f64, f
     let (mut s, mut s2) = (0f64, 0f64);
     for i in 0..n {
         sampler.start_pixel_sample(UVec2::new(3, 5), i);
-        let wl = SampledWavelengths::sample_visible(sampler.next_1d());
-        let l = f64::from(integrator.li(scene, ray, &wl, &mut sampler)[0]);
+        let mut wl = SampledWavelengths::sample_visible(sampler.next_1d());
+        let l = f64::from(integrator.li(scene, ray, &mut wl, &mut sampler)[0]);
         s += l;
         s2 += l * l;
     }
@@ -154,7 +154,8 @@ fn white_furnace_envmap() {
     for i in 0..n {
         sampler.start_pixel_sample(UVec2::ZERO, i);
         let _ = sampler.next_1d();
-        let l = f64::from(Integrator::path_default().li(&scene, ray, &wl, &mut sampler)[0]);
+        let l =
+            f64::from(Integrator::path_default().li(&scene, ray, &mut wl.clone(), &mut sampler)[0]);
         s += l;
         s2 += l * l;
     }
@@ -181,7 +182,7 @@ fn ao_of_convex_object_is_albedo() {
     let mut sampler = Sampler::new(SamplerKind::Independent(IndependentSampler::new(1)));
     for i in 0..100 {
         sampler.start_pixel_sample(UVec2::ZERO, i);
-        let l = ao.li(&scene, ray, &wl, &mut sampler);
+        let l = ao.li(&scene, ray, &mut wl.clone(), &mut sampler);
         let white = turbid_render::spectrum::cie::d65(wl.lambda[0]);
         assert!((l[0] - 0.4 * white).abs() < 1e-5 * white);
     }

@@ -33,6 +33,8 @@ pub struct BsdfSample {
     pub delta: bool,
     /// Relative index of refraction ηₜ/ηᵢ crossed by the sample (1 for reflection).
     pub eta: f32,
+    /// The sample crossed the surface (wi on the other side than wo).
+    pub transmission: bool,
 }
 
 /// The BSDFs of turbid.
@@ -113,7 +115,7 @@ impl Bsdf {
         wo: Vec3,
         u1: f32,
         u2: Vec2,
-        wl: &SampledWavelengths,
+        wl: &mut SampledWavelengths,
         mode: TransportMode,
     ) -> Option<BsdfSample> {
         match self {
@@ -132,6 +134,7 @@ impl Bsdf {
                     pdf: cosine_hemisphere_pdf(wi.z),
                     delta: false,
                     eta: 1.0,
+                    transmission: false,
                 })
             }
             Bsdf::TwoSided(b) => {
@@ -180,7 +183,7 @@ mod tests {
             ] {
                 assert_chi2(
                     |u| {
-                        b.sample(wo, 0.5, u, &wl, TransportMode::Radiance)
+                        b.sample(wo, 0.5, u, &mut wl.clone(), TransportMode::Radiance)
                             .map(|s| s.wi)
                     },
                     |wi| b.pdf(wo, wi),
@@ -190,7 +193,8 @@ mod tests {
                 let mut rng = Pcg32::new(1, 2);
                 for _ in 0..1000 {
                     let u = Vec2::new(rng.uniform(), rng.uniform());
-                    if let Some(s) = b.sample(wo, 0.5, u, &wl, TransportMode::Radiance) {
+                    if let Some(s) = b.sample(wo, 0.5, u, &mut wl.clone(), TransportMode::Radiance)
+                    {
                         let f = b.eval(wo, s.wi, &wl, TransportMode::Radiance);
                         assert!(((f / s.pdf)[0] - s.weight[0]).abs() < 1e-4);
                     }
@@ -217,7 +221,13 @@ mod tests {
         let (wo, wi) = (Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.6, -0.8));
         assert!(one.eval(wo, wi, &wl, TransportMode::Radiance).is_black());
         assert!(one
-            .sample(wo, 0.5, Vec2::splat(0.3), &wl, TransportMode::Radiance)
+            .sample(
+                wo,
+                0.5,
+                Vec2::splat(0.3),
+                &mut wl.clone(),
+                TransportMode::Radiance
+            )
             .is_none());
         assert!(
             (two.eval(wo, wi, &wl, TransportMode::Radiance)[0] - 0.7 * 0.8 / std::f32::consts::PI)
@@ -225,7 +235,13 @@ mod tests {
                 < 1e-6
         );
         let s = two
-            .sample(wo, 0.5, Vec2::splat(0.3), &wl, TransportMode::Radiance)
+            .sample(
+                wo,
+                0.5,
+                Vec2::splat(0.3),
+                &mut wl.clone(),
+                TransportMode::Radiance,
+            )
             .unwrap();
         assert!(s.wi.z < 0.0);
     }

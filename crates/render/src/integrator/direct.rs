@@ -12,7 +12,7 @@ use crate::spectrum::{SampledSpectrum, SampledWavelengths};
 pub(super) fn li(
     scene: &Scene,
     ray: Ray,
-    wl: &SampledWavelengths,
+    wl: &mut SampledWavelengths,
     sampler: &mut Sampler,
     emitter_samples: u32,
     bsdf_samples: u32,

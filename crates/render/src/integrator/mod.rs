@@ -52,13 +52,14 @@ impl Integrator {
         }
     }
 
-    /// Radiance along `ray` at the wavelengths `wl`.
+    /// Radiance along `ray` at the wavelengths `wl` (which a dispersive event may reduce to the
+    /// hero wavelength, see [`SampledWavelengths::terminate_secondary`]).
     #[inline]
     pub fn li(
         &self,
         scene: &Scene,
         ray: Ray,
-        wl: &SampledWavelengths,
+        wl: &mut SampledWavelengths,
         sampler: &mut Sampler,
     ) -> SampledSpectrum {
         match *self {

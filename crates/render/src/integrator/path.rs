@@ -12,7 +12,7 @@ use crate::spectrum::{SampledSpectrum, SampledWavelengths};
 pub(super) fn li(
     scene: &Scene,
     mut ray: Ray,
-    wl: &SampledWavelengths,
+    wl: &mut SampledWavelengths,
     sampler: &mut Sampler,
     max_depth: u32,
     rr_depth: u32,

@@ -25,7 +25,8 @@ static SRGB_TABLE_BYTES: &[u8] = include_bytes!("../../data/srgb_rgb2spec.bin");
 #[inline]
 pub fn sigmoid_polynomial(c: [f32; 3], lambda: f32) -> f32 {
     // JH19, eq. 8: the polynomial evaluated in Horner form.
-    let x = c[0].mul_add(lambda, c[1]).mul_add(lambda, c[2]);
+    // Plain multiply-adds: without a target FMA unit `mul_add` becomes a slow library call.
+    let x = (c[0] * lambda + c[1]) * lambda + c[2];
     if x.is_infinite() {
         return if x > 0.0 { 1.0 } else { 0.0 };
     }
