@@ -5,6 +5,10 @@
 //! As in Mitsuba 3, [`Bsdf::eval`] returns f(wo, wi)·|cos θi| (the cosine foreshortening
 //! included), and [`BsdfSample::weight`] is f·|cos θi| / pdf.
 
+pub mod conductor;
+pub mod fresnel;
+pub mod microfacet;
+
 use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 use glam::{Vec2, Vec3};
@@ -37,6 +41,28 @@ pub struct BsdfSample {
     pub transmission: bool,
 }
 
+/// One Dirac-delta scattering event of a smooth surface: its direction and weight
+/// (f·|cos θi| / δ, e.g. the Fresnel reflectance R for a mirror reflection).
+#[derive(Clone, Copy, Debug)]
+pub struct SpecularEvent {
+    /// Outgoing direction in the local frame.
+    pub wi: Vec3,
+    /// Weight of the event (a spectrum: R, or (1 − R)/η² for radiance through a refraction).
+    pub weight: SampledSpectrum,
+    /// Relative index of refraction ηₜ/ηᵢ crossed (1 for reflection).
+    pub eta: f32,
+}
+
+/// The delta events of a smooth specular surface for a given `wo`: the lecture's recursive
+/// ray tracer traces both (splitting) or chooses one (Russian roulette).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SpecularEvents {
+    /// Mirror reflection, if the surface reflects.
+    pub reflection: Option<SpecularEvent>,
+    /// Refraction, if the surface transmits (absent under total internal reflection).
+    pub transmission: Option<SpecularEvent>,
+}
+
 /// The BSDFs of turbid.
 #[derive(Clone, Debug)]
 pub enum Bsdf {
@@ -45,6 +71,9 @@ pub enum Bsdf {
         /// Albedo ρ(λ) ∈ [0, 1].
         reflectance: Spectrum,
     },
+    /// An index-matched boundary (Mitsuba's `null`): light passes straight through. It only
+    /// delimits media; as in Mitsuba's `path`, it still counts as a path vertex.
+    Null,
     /// The same BSDF on both sides (Mitsuba's `twosided`): the back side sees the front BSDF
     /// mirrored through the surface.
     TwoSided(Box<Bsdf>),
@@ -55,7 +84,30 @@ impl Bsdf {
     pub fn is_smooth(&self) -> bool {
         match self {
             Bsdf::Diffuse { .. } => true,
+            Bsdf::Null => false,
             Bsdf::TwoSided(b) => b.is_smooth(),
+        }
+    }
+
+    /// The delta events at a purely specular surface (None for surfaces with a smooth lobe).
+    /// May terminate the secondary wavelengths at a dispersive interface.
+    pub fn specular_events(
+        &self,
+        wo: Vec3,
+        wl: &mut SampledWavelengths,
+        mode: TransportMode,
+    ) -> Option<SpecularEvents> {
+        let _ = (&wl, mode);
+        match self {
+            Bsdf::Null => Some(SpecularEvents {
+                reflection: None,
+                transmission: Some(SpecularEvent {
+                    wi: -wo,
+                    weight: SampledSpectrum::one(),
+                    eta: 1.0,
+                }),
+            }),
+            Bsdf::Diffuse { .. } | Bsdf::TwoSided(_) => None,
         }
     }
 
@@ -76,6 +128,7 @@ impl Bsdf {
                 }
                 reflectance.sample(wl) * (FRAC_1_PI * wi.z)
             }
+            Bsdf::Null => SampledSpectrum::zero(),
             Bsdf::TwoSided(b) => {
                 let (wo, wi) = if wo.z < 0.0 {
                     (flip(wo), flip(wi))
@@ -97,6 +150,7 @@ impl Bsdf {
                     cosine_hemisphere_pdf(wi.z)
                 }
             }
+            Bsdf::Null => 0.0,
             Bsdf::TwoSided(b) => {
                 let (wo, wi) = if wo.z < 0.0 {
                     (flip(wo), flip(wi))
@@ -137,6 +191,14 @@ impl Bsdf {
                     transmission: false,
                 })
             }
+            Bsdf::Null => Some(BsdfSample {
+                wi: -wo,
+                weight: SampledSpectrum::one(),
+                pdf: 1.0,
+                delta: true,
+                eta: 1.0,
+                transmission: true,
+            }),
             Bsdf::TwoSided(b) => {
                 if wo.z < 0.0 {
                     let mut s = b.sample(flip(wo), u1, u2, wl, mode)?;

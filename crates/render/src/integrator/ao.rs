@@ -12,6 +12,7 @@ fn albedo(bsdf: &Bsdf, wl: &SampledWavelengths) -> SampledSpectrum {
     match bsdf {
         Bsdf::Diffuse { reflectance } => reflectance.sample(wl),
         Bsdf::TwoSided(b) => albedo(b, wl),
+        _ => SampledSpectrum::one(),
     }
 }
 

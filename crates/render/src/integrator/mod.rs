@@ -3,6 +3,9 @@
 mod ao;
 mod direct;
 mod path;
+mod whitted;
+
+pub use whitted::WhittedParams;
 
 use crate::geometry::Ray;
 use crate::sampler::Sampler;
@@ -32,6 +35,9 @@ pub enum Integrator {
         /// Emitters seen directly by the camera are black.
         hide_emitters: bool,
     },
+    /// The lecture's recursive ray tracer: splitting or Russian roulette at specular surfaces,
+    /// direct lighting elsewhere.
+    Whitted(WhittedParams),
     /// Ambient occlusion: the surface's diffuse albedo under a white (D65) sky, times the
     /// cosine-weighted fraction of the hemisphere that is unoccluded within `ray_length`.
     Ao {
@@ -85,6 +91,7 @@ impl Integrator {
                 shading_samples,
                 ray_length,
             } => ao::li(scene, ray, wl, sampler, shading_samples, ray_length),
+            Integrator::Whitted(p) => whitted::li(scene, ray, wl, sampler, p),
         }
     }
 }

@@ -6,10 +6,14 @@
 
 pub mod cie;
 pub mod color;
+pub mod ior;
 pub mod rgb2spec;
 mod sampled;
 mod spectra;
 
 pub use cie::{CIE_Y_INTEGRAL, LAMBDA_MAX, LAMBDA_MIN};
-pub use sampled::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+pub use sampled::{
+    sample_visible_wavelength, sample_visible_wavelength_with_pdf, visible_wavelengths_pdf,
+    SampledSpectrum, SampledWavelengths, N_WAVELENGTHS,
+};
 pub use spectra::{blackbody, PiecewiseLinear, Spectrum, SpectrumError};

@@ -177,7 +177,18 @@ pub fn visible_wavelengths_pdf(lambda: f32) -> f32 {
 /// Inverse CDF of [`visible_wavelengths_pdf`] for u ∈ [0, 1).
 #[inline]
 pub fn sample_visible_wavelength(u: f32) -> f32 {
-    538.0 - 138.888_89 * (0.856_910_6 - 1.827_502 * u).atanh()
+    sample_visible_wavelength_with_pdf(u).0
+}
+
+/// [`sample_visible_wavelength`] and the pdf of the result, with one logarithm: with
+/// y = 0.8569106 − 1.827502 u, λ = 538 − atanh(y)/0.0072, so 0.0072 (λ − 538) = −atanh(y) and
+/// cosh²(atanh y) = 1/(1 − y²), hence p(λ) = 0.0039398 (1 − y²).
+#[inline]
+pub fn sample_visible_wavelength_with_pdf(u: f32) -> (f32, f32) {
+    let y = 0.856_910_6 - 1.827_502 * u;
+    let atanh = 0.5 * ((1.0 + y) / (1.0 - y)).ln();
+    let lambda = (538.0 - 138.888_89 * atanh).clamp(LAMBDA_MIN, LAMBDA_MAX);
+    (lambda, 0.003_939_804_2 * (1.0 - y * y))
 }
 
 impl SampledWavelengths {
@@ -191,9 +202,7 @@ impl SampledWavelengths {
             if up >= 1.0 {
                 up -= 1.0;
             }
-            let l = sample_visible_wavelength(up).clamp(LAMBDA_MIN, LAMBDA_MAX);
-            lambda[i] = l;
-            pdf[i] = visible_wavelengths_pdf(l);
+            (lambda[i], pdf[i]) = sample_visible_wavelength_with_pdf(up);
         }
         Self { lambda, pdf }
     }
@@ -281,6 +290,13 @@ mod tests {
     fn inverse_cdf_covers_the_range() {
         assert!((sample_visible_wavelength(0.0) - LAMBDA_MIN).abs() < 0.1);
         assert!((sample_visible_wavelength(1.0) - LAMBDA_MAX).abs() < 0.1);
+        for k in 0..100 {
+            let (l, p) = sample_visible_wavelength_with_pdf((k as f32 + 0.5) / 100.0);
+            assert!(
+                (p / visible_wavelengths_pdf(l) - 1.0).abs() < 1e-4,
+                "λ {l}: {p}"
+            );
+        }
     }
 
     /// χ² goodness of fit of the wavelength sampler against its pdf.

@@ -213,9 +213,24 @@ fn build_integrator(obj: &Object) -> Result<Integrator, XmlError> {
                 ray_length: ray_length as f32,
             }
         }
+        "whitted" => {
+            let rr = obj.boolean_or("rr", true)?;
+            let max_depth = depth("max_depth", 10)?;
+            if !rr && max_depth == u32::MAX {
+                return Err(obj.param_error(
+                    "max_depth",
+                    "whitted without rr splits at every bounce and needs a finite max_depth",
+                ));
+            }
+            Integrator::Whitted(turbid_render::integrator::WhittedParams {
+                max_depth,
+                split_depth: depth("split_depth", 1)?,
+                rr,
+            })
+        }
         other => {
             return Err(obj.error(format!(
-                "unknown integrator plugin \"{other}\" (turbid offers path, direct, ao)"
+                "unknown integrator plugin \"{other}\" (turbid offers path, direct, whitted, ao)"
             )))
         }
     })
@@ -247,6 +262,7 @@ impl Ctx<'_> {
                 .unwrap();
                 Ok(Bsdf::Diffuse { reflectance })
             }
+            "null" => Ok(Bsdf::Null),
             "twosided" => {
                 let inner: Vec<_> = obj
                     .children
@@ -259,7 +275,7 @@ impl Ctx<'_> {
                 }
             }
             other => Err(obj.error(format!(
-                "unknown bsdf plugin \"{other}\" (turbid offers diffuse, twosided)"
+                "unknown bsdf plugin \"{other}\" (turbid offers diffuse, twosided, null)"
             ))),
         }
     }

@@ -1,0 +1,95 @@
+//! The lecture's recursive ray tracer (Whitted 1980 with area lights): at smooth specular
+//! surfaces the ray either *splits* into reflection and refraction, weighted by R and 1 − R,
+//! or plays Russian roulette with the Fresnel reflectance as the event probability; at other
+//! surfaces it gathers direct light (soft shadows from area lights) and stops.
+
+use super::emitted;
+use crate::bsdf::{SpecularEvent, TransportMode};
+use crate::geometry::Ray;
+use crate::sampler::Sampler;
+use crate::scene::Scene;
+use crate::spectrum::{SampledSpectrum, SampledWavelengths};
+
+/// Parameters of [`li`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WhittedParams {
+    /// Longest path in segments (as `path`'s `max_depth`).
+    pub max_depth: u32,
+    /// Specular bounces (counted from the camera) at which both events are traced.
+    pub split_depth: u32,
+    /// Beyond `split_depth`, choose one event by Russian roulette (else keep splitting).
+    pub rr: bool,
+}
+
+pub(super) fn li(
+    scene: &Scene,
+    ray: Ray,
+    wl: &mut SampledWavelengths,
+    sampler: &mut Sampler,
+    p: WhittedParams,
+) -> SampledSpectrum {
+    trace(scene, ray, wl, sampler, &p, 0, 0)
+}
+
+fn trace(
+    scene: &Scene,
+    ray: Ray,
+    wl: &mut SampledWavelengths,
+    sampler: &mut Sampler,
+    p: &WhittedParams,
+    depth: u32,
+    specular_bounces: u32,
+) -> SampledSpectrum {
+    let hit = scene.intersect(&ray);
+    let si = hit.map(|h| scene.interaction(&ray, &h));
+    // Only camera rays and specular chains reach here: emission counts in full.
+    let mut l = emitted(scene, &ray, si.as_ref(), wl, ray.o, None);
+    let Some(si) = si else { return l };
+    if depth.saturating_add(1) >= p.max_depth {
+        return l;
+    }
+    let bsdf = &scene.bsdfs[scene.shapes[si.shape as usize].bsdf as usize];
+    let wo = si.frame.to_local(-ray.d);
+    if let Some(events) = bsdf.specular_events(wo, wl, TransportMode::Radiance) {
+        let follow = |ev: &SpecularEvent,
+                      scale: f32,
+                      wl: &mut SampledWavelengths,
+                      sampler: &mut Sampler| {
+            let next = si.spawn_ray(si.frame.to_world(ev.wi));
+            ev.weight * trace(scene, next, wl, sampler, p, depth + 1, specular_bounces + 1) * scale
+        };
+        let u = sampler.next_1d();
+        match (events.reflection, events.transmission) {
+            (Some(r), Some(t)) => {
+                if specular_bounces < p.split_depth || !p.rr {
+                    l += follow(&r, 1.0, wl, sampler);
+                    l += follow(&t, 1.0, wl, sampler);
+                } else {
+                    // Russian roulette between the two events with the (hero) Fresnel
+                    // reflectance as the probability of reflection.
+                    let (wr, wt) = (r.weight[0].max(0.0), t.weight[0].max(0.0));
+                    let pr = if wr + wt > 0.0 { wr / (wr + wt) } else { 0.5 };
+                    if u < pr {
+                        l += follow(&r, 1.0 / pr, wl, sampler);
+                    } else {
+                        l += follow(&t, 1.0 / (1.0 - pr), wl, sampler);
+                    }
+                }
+            }
+            (Some(e), None) | (None, Some(e)) => l += follow(&e, 1.0, wl, sampler),
+            (None, None) => {}
+        }
+        return l;
+    }
+    // A surface with a smooth lobe: direct lighting by light sampling.
+    let u_light = sampler.next_1d();
+    let u_pos = sampler.next_2d();
+    if let Some((_, ls)) = scene.sample_light(si.sp.p, u_light, u_pos, wl) {
+        let wi = si.frame.to_local(ls.wi);
+        let f = bsdf.eval(wo, wi, wl, TransportMode::Radiance);
+        if ls.pdf > 0.0 && !f.is_black() && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist)) {
+            l += f * ls.value / ls.pdf;
+        }
+    }
+    l
+}
