@@ -1,5 +1,6 @@
 //! The `turbid` command line.
 
+mod efficiency_cmd;
 mod mie_cmd;
 mod render_cmd;
 
@@ -21,6 +22,9 @@ struct Cli {
 enum Command {
     /// Render a Mitsuba 3 XML scene to an EXR or PNG image.
     Render(render_cmd::RenderArgs),
+    /// The lecture's efficiency study: time, variance and 1/(variance × time) of integrator
+    /// settings against a reference image.
+    Efficiency(efficiency_cmd::EfficiencyArgs),
     /// Lorenz-Mie scattering of a sphere or a particle population.
     Mie(mie_cmd::MieArgs),
 }
@@ -29,6 +33,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(a) => render_cmd::run(a),
+        Command::Efficiency(a) => efficiency_cmd::run(a),
         Command::Mie(a) => mie_cmd::run(a),
     };
     if let Err(e) = result {
