@@ -1,12 +1,17 @@
 //! A bounding volume hierarchy built with the binned surface area heuristic (Wald 2007, "On
 //! fast construction of SAH-based bounding volume hierarchies"), in parallel over subtrees,
-//! and flattened depth-first into 32-byte nodes for traversal.
+//! then collapsed into a 4-wide hierarchy (each node holds the boxes of its up to four
+//! children in SoA layout, tested together with 4-lane SIMD) for traversal.
+//!
+//! Traversal keeps each child's entry distance on the stack, so a node popped after a closer
+//! hit was found is skipped without re-testing its box, and visits children near-first.
 
 use super::Aabb;
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
-/// A flattened node: an interior node's left child follows it, its right child is at
-/// `offset`; a leaf holds `count` primitives starting at `offset`.
+/// A node of the binary hierarchy the builder produces (flattened depth-first: an interior
+/// node's left child follows it, its right child is at `offset`; a leaf holds `count`
+/// primitives starting at `offset`). It is collapsed into [`Bvh`]'s 4-wide nodes.
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C, align(32))]
 pub struct BvhNode {
@@ -20,35 +25,123 @@ pub struct BvhNode {
     pub count: u32,
 }
 
+/// A 4-wide node: the bounds of up to four children (empty boxes in unused slots) as
+/// `[min x, min y, min z, max x, max y, max z]` lanes, and a reference per child.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct WideNode {
+    bounds: [[f32; 4]; 6],
+    /// Interior child: its node index. Leaf: `LEAF | (count - 1) << COUNT_SHIFT | first`.
+    child: [u32; 4],
+}
+
+const LEAF: u32 = 1 << 31;
+const COUNT_SHIFT: u32 = 27;
+const FIRST_MASK: u32 = (1 << COUNT_SHIFT) - 1;
+
+impl WideNode {
+    const EMPTY: WideNode = WideNode {
+        bounds: [
+            [f32::INFINITY; 4],
+            [f32::INFINITY; 4],
+            [f32::INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+        ],
+        child: [u32::MAX; 4],
+    };
+
+    fn set_bounds(&mut self, slot: usize, n: &BvhNode) {
+        for a in 0..3 {
+            self.bounds[a][slot] = n.min[a];
+            self.bounds[3 + a][slot] = n.max[a];
+        }
+    }
+
+    fn bounds(&self) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        for slot in 0..4 {
+            if self.child[slot] != u32::MAX {
+                let min = Vec3::new(
+                    self.bounds[0][slot],
+                    self.bounds[1][slot],
+                    self.bounds[2][slot],
+                );
+                let max = Vec3::new(
+                    self.bounds[3][slot],
+                    self.bounds[4][slot],
+                    self.bounds[5][slot],
+                );
+                b = b.union(&Aabb { min, max });
+            }
+        }
+        b
+    }
+}
+
 /// A BVH over primitives given by their bounds. Leaves refer to positions in
 /// [`Bvh::prim_order`]: callers store their primitives in that order.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    /// Nodes, root first.
-    pub nodes: Vec<BvhNode>,
+    /// 4-wide nodes, root first.
+    nodes: Vec<WideNode>,
     /// For each leaf slot, the index of the original primitive.
     pub prim_order: Vec<u32>,
 }
 
 const BINS: usize = 16;
 const MAX_LEAF: usize = 8;
+/// Cost of a (binary) node visit relative to one primitive test, for the SAH.
 const TRAVERSAL_COST: f32 = 1.0;
 const INTERSECT_COST: f32 = 1.0;
 /// Subtrees larger than this are built on separate rayon tasks.
 const PARALLEL_THRESHOLD: usize = 4096;
+/// Nodes larger than this are binned in parallel.
+const PARALLEL_BINNING: usize = 1 << 16;
+/// Entries of the traversal stack: at most 3 per level of the wide tree plus one, and the
+/// binary tree (so the wide one) is at most `MAX_SAH_DEPTH` + 32 deep.
+const STACK: usize = 256;
 
+/// A box in SIMD registers.
 #[derive(Clone, Copy)]
-struct Bin {
-    bounds: Aabb,
-    count: u32,
+struct Box3 {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl Box3 {
+    const EMPTY: Box3 = Box3 {
+        min: Vec3A::INFINITY,
+        max: Vec3A::NEG_INFINITY,
+    };
+    #[inline(always)]
+    fn union(self, o: Box3) -> Box3 {
+        Box3 {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+    #[inline(always)]
+    fn grow(self, p: Vec3A) -> Box3 {
+        Box3 {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+    #[inline(always)]
+    fn half_area(&self) -> f32 {
+        let e = (self.max - self.min).max(Vec3A::ZERO);
+        e.x * e.y + e.y * e.z + e.z * e.x
+    }
 }
 
 struct BuildPrim {
-    bounds: Aabb,
-    centroid: Vec3,
+    bounds: Box3,
+    centroid: Vec3A,
 }
 
-fn node_from(bounds: &Aabb, offset: u32, count: u32) -> BvhNode {
+fn node_from(bounds: &Box3, offset: u32, count: u32) -> BvhNode {
     BvhNode {
         min: bounds.min.to_array(),
         offset,
@@ -69,6 +162,29 @@ fn build_recursive(prims: &[BuildPrim], ids: &mut [u32], first: u32, depth: u32)
 /// any tree (and so the traversal stack) whatever the input.
 const MAX_SAH_DEPTH: u32 = 40;
 
+/// Bounds and centroid bounds of `ids`.
+fn bounds_of(prims: &[BuildPrim], ids: &[u32]) -> (Box3, Box3) {
+    let serial = |ids: &[u32]| {
+        let mut b = Box3::EMPTY;
+        let mut c = Box3::EMPTY;
+        for &i in ids {
+            let p = &prims[i as usize];
+            b = b.union(p.bounds);
+            c = c.grow(p.centroid);
+        }
+        (b, c)
+    };
+    if ids.len() > PARALLEL_BINNING {
+        use rayon::prelude::*;
+        ids.par_chunks(PARALLEL_BINNING / 4).map(serial).reduce(
+            || (Box3::EMPTY, Box3::EMPTY),
+            |a, b| (a.0.union(b.0), a.1.union(b.1)),
+        )
+    } else {
+        serial(ids)
+    }
+}
+
 fn build_into(
     prims: &[BuildPrim],
     ids: &mut [u32],
@@ -76,17 +192,11 @@ fn build_into(
     depth: u32,
     nodes: &mut Vec<BvhNode>,
 ) {
-    let mut bounds = Aabb::EMPTY;
-    let mut cbounds = Aabb::EMPTY;
-    for &i in ids.iter() {
-        let p = &prims[i as usize];
-        bounds = bounds.union(&p.bounds);
-        cbounds.grow(p.centroid);
-    }
+    let (bounds, cbounds) = bounds_of(prims, ids);
     let n = ids.len();
     let me = nodes.len();
     nodes.push(node_from(&bounds, first, n as u32));
-    if n <= 2 {
+    if n <= 1 {
         return;
     }
     let split = if depth < MAX_SAH_DEPTH {
@@ -161,60 +271,100 @@ fn build_children(
     nodes[me].count = 0;
 }
 
+/// Bins of all three axes.
+#[derive(Clone, Copy)]
+struct Bins {
+    bounds: [[Box3; BINS]; 3],
+    count: [[u32; BINS]; 3],
+}
+
+impl Bins {
+    fn new() -> Bins {
+        Bins {
+            bounds: [[Box3::EMPTY; BINS]; 3],
+            count: [[0; BINS]; 3],
+        }
+    }
+    fn merge(mut self, o: Bins) -> Bins {
+        for a in 0..3 {
+            for b in 0..BINS {
+                self.bounds[a][b] = self.bounds[a][b].union(o.bounds[a][b]);
+                self.count[a][b] += o.count[a][b];
+            }
+        }
+        self
+    }
+}
+
 /// The best binned SAH split over all three axes, or `None` when a leaf is cheaper.
 fn find_split(
     prims: &[BuildPrim],
     ids: &[u32],
-    bounds: &Aabb,
-    cbounds: &Aabb,
+    bounds: &Box3,
+    cbounds: &Box3,
 ) -> Option<(usize, usize)> {
     let n = ids.len();
-    let mut best: Option<(f32, usize, usize)> = None;
-    for axis in 0..3 {
-        let lo = cbounds.min[axis];
-        let extent = cbounds.max[axis] - lo;
-        if !(extent > 0.0) {
-            continue;
-        }
-        let scale = BINS as f32 / extent;
-        let mut bins = [Bin {
-            bounds: Aabb::EMPTY,
-            count: 0,
-        }; BINS];
+    let lo = cbounds.min;
+    let extent = cbounds.max - lo;
+    // Axes without extent bin everything into bin 0 and are skipped below.
+    let scale = Vec3A::select(
+        extent.cmpgt(Vec3A::ZERO),
+        Vec3A::splat(BINS as f32) / extent,
+        Vec3A::ZERO,
+    );
+    let bin_into = |mut bins: Bins, ids: &[u32]| {
         for &i in ids {
             let p = &prims[i as usize];
-            let b = (((p.centroid[axis] - lo) * scale) as usize).min(BINS - 1);
-            bins[b].count += 1;
-            bins[b].bounds = bins[b].bounds.union(&p.bounds);
+            let b = ((p.centroid - lo) * scale).to_array();
+            for a in 0..3 {
+                let k = (b[a] as usize).min(BINS - 1);
+                bins.count[a][k] += 1;
+                bins.bounds[a][k] = bins.bounds[a][k].union(p.bounds);
+            }
         }
+        bins
+    };
+    let bins = if n > PARALLEL_BINNING {
+        use rayon::prelude::*;
+        ids.par_chunks(PARALLEL_BINNING / 4)
+            .fold(Bins::new, bin_into)
+            .reduce(Bins::new, Bins::merge)
+    } else {
+        bin_into(Bins::new(), ids)
+    };
+    let mut best: Option<(f32, usize, usize)> = None;
+    for axis in 0..3 {
+        if !(extent[axis] > 0.0) {
+            continue;
+        }
+        let (bb, bc) = (&bins.bounds[axis], &bins.count[axis]);
         // Sweep from the right to get the cost of every right part.
         let mut right_area = [0f32; BINS];
         let mut right_count = [0u32; BINS];
-        let mut acc = Aabb::EMPTY;
+        let mut acc = Box3::EMPTY;
         let mut cnt = 0;
         for b in (1..BINS).rev() {
-            acc = acc.union(&bins[b].bounds);
-            cnt += bins[b].count;
-            right_area[b] = acc.surface_area();
+            acc = acc.union(bb[b]);
+            cnt += bc[b];
+            right_area[b] = acc.half_area();
             right_count[b] = cnt;
         }
-        let mut acc = Aabb::EMPTY;
+        let mut acc = Box3::EMPTY;
         let mut cnt = 0;
         for b in 0..BINS - 1 {
-            acc = acc.union(&bins[b].bounds);
-            cnt += bins[b].count;
+            acc = acc.union(bb[b]);
+            cnt += bc[b];
             if cnt == 0 || right_count[b + 1] == 0 {
                 continue;
             }
-            let cost =
-                acc.surface_area() * cnt as f32 + right_area[b + 1] * right_count[b + 1] as f32;
+            let cost = acc.half_area() * cnt as f32 + right_area[b + 1] * right_count[b + 1] as f32;
             if best.is_none_or(|(c, _, _)| cost < c) {
                 best = Some((cost, axis, b));
             }
         }
     }
     let (cost, axis, bin) = best?;
-    let area = bounds.surface_area();
+    let area = bounds.half_area();
     let split_cost = TRAVERSAL_COST + INTERSECT_COST * cost / area.max(f32::MIN_POSITIVE);
     let leaf_cost = INTERSECT_COST * n as f32;
     if n <= MAX_LEAF && leaf_cost <= split_cost {
@@ -223,27 +373,104 @@ fn find_split(
     Some((axis, bin))
 }
 
-/// Per-ray data for box tests.
-#[derive(Clone, Copy)]
-struct RayBoxData {
-    o: Vec3A,
-    inv_d: Vec3A,
+fn child_ref(bin: &[BvhNode], k: usize, out: &mut Vec<WideNode>) -> u32 {
+    let n = &bin[k];
+    if n.count > 0 {
+        debug_assert!(n.count as usize <= 16 && n.offset <= FIRST_MASK);
+        LEAF | (n.count - 1) << COUNT_SHIFT | n.offset
+    } else {
+        collapse(bin, k, out)
+    }
 }
 
-impl RayBoxData {
+/// Collapses the binary subtree at `root` (an interior node) into 4-wide nodes appended to
+/// `out` depth-first, and returns the index of its wide root: children are opened largest
+/// surface area first until there are four.
+fn collapse(bin: &[BvhNode], root: usize, out: &mut Vec<WideNode>) -> u32 {
+    let me = out.len();
+    out.push(WideNode::EMPTY);
+    let mut kids = [0usize; 4];
+    kids[0] = root + 1;
+    kids[1] = bin[root].offset as usize;
+    let mut len = 2;
+    while len < 4 {
+        let area = |k: usize| {
+            let n = &bin[k];
+            Box3 {
+                min: n.min.into(),
+                max: n.max.into(),
+            }
+            .half_area()
+        };
+        let Some(open) = (0..len)
+            .filter(|&i| bin[kids[i]].count == 0)
+            .max_by(|&a, &b| area(kids[a]).total_cmp(&area(kids[b])))
+        else {
+            break;
+        };
+        let k = kids[open];
+        kids[open] = k + 1;
+        kids[len] = bin[k].offset as usize;
+        len += 1;
+    }
+    let mut node = WideNode::EMPTY;
+    for (slot, &k) in kids[..len].iter().enumerate() {
+        node.set_bounds(slot, &bin[k]);
+        node.child[slot] = child_ref(bin, k, out);
+    }
+    out[me] = node;
+    me as u32
+}
+
+/// Per-ray data for the 4-wide box test: for each axis, which bounds lane is the near and
+/// which the far plane (by the sign of the direction).
+#[derive(Clone, Copy)]
+struct Ray4 {
+    o: [Vec4; 3],
+    inv_d: [Vec4; 3],
+    near: [usize; 3],
+    far: [usize; 3],
+}
+
+impl Ray4 {
     #[inline(always)]
-    fn hit(&self, node: &BvhNode, t_max: f32) -> f32 {
-        let t0 = (Vec3A::from(node.min) - self.o) * self.inv_d;
-        let t1 = (Vec3A::from(node.max) - self.o) * self.inv_d;
-        let tmin = t0.min(t1).max_element().max(0.0);
-        // Robust slab test: widen the exit distance by 2γ₃ (pbrt-v4, §6.8.2).
-        let tmax = t0.max(t1).min_element() * (1.0 + 2.0 * 3.0 * f32::EPSILON * 0.5);
-        if tmin <= tmax && tmin < t_max {
-            tmin
-        } else {
-            f32::INFINITY
+    fn new(o: Vec3, d: Vec3) -> Ray4 {
+        let inv = Vec3::ONE / d;
+        let near = |a: usize| if inv[a] >= 0.0 { a } else { a + 3 };
+        let far = |a: usize| if inv[a] >= 0.0 { a + 3 } else { a };
+        Ray4 {
+            o: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
+            inv_d: [Vec4::splat(inv.x), Vec4::splat(inv.y), Vec4::splat(inv.z)],
+            near: [near(0), near(1), near(2)],
+            far: [far(0), far(1), far(2)],
         }
     }
+
+    /// Entry distances of the four child boxes and the mask of those entered within
+    /// [0, t_max). Empty boxes (min = +inf, max = -inf) are never entered; a NaN slab
+    /// distance (a ray in a slab plane, parallel to it) leaves that slab unconstrained.
+    #[inline(always)]
+    fn hit(&self, n: &WideNode, t_max: f32) -> (Vec4, u32) {
+        let b = &n.bounds;
+        let mut tmin = Vec4::ZERO;
+        let mut tmax = Vec4::splat(t_max);
+        for a in 0..3 {
+            let t0 = (Vec4::from_array(b[self.near[a]]) - self.o[a]) * self.inv_d[a];
+            let t1 = (Vec4::from_array(b[self.far[a]]) - self.o[a]) * self.inv_d[a];
+            tmin = t0.max(tmin);
+            tmax = t1.min(tmax);
+        }
+        // Robust slab test: widen the exit distance by 2γ₃ (pbrt-v4, §6.8.2).
+        let tmax = tmax * (1.0 + 2.0 * 3.0 * f32::EPSILON * 0.5);
+        let mask = tmin.cmple(tmax) & tmin.cmplt(Vec4::splat(t_max));
+        (tmin, mask.bitmask())
+    }
+}
+
+#[inline(always)]
+fn leaf_range(c: u32) -> std::ops::Range<u32> {
+    let first = c & FIRST_MASK;
+    first..first + ((c >> COUNT_SHIFT) & 15) + 1
 }
 
 impl Bvh {
@@ -252,15 +479,35 @@ impl Bvh {
         if bounds.is_empty() {
             return Bvh::default();
         }
+        assert!(
+            bounds.len() <= FIRST_MASK as usize,
+            "a BVH holds at most {FIRST_MASK} primitives"
+        );
         let prims: Vec<BuildPrim> = bounds
             .iter()
-            .map(|b| BuildPrim {
-                bounds: *b,
-                centroid: b.center(),
+            .map(|b| {
+                let bounds = Box3 {
+                    min: b.min.into(),
+                    max: b.max.into(),
+                };
+                BuildPrim {
+                    bounds,
+                    centroid: (bounds.min + bounds.max) * 0.5,
+                }
             })
             .collect();
         let mut ids: Vec<u32> = (0..bounds.len() as u32).collect();
-        let nodes = build_recursive(&prims, &mut ids, 0, 0);
+        let bin = build_recursive(&prims, &mut ids, 0, 0);
+        drop(prims);
+        let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
+        if bin[0].count > 0 {
+            let mut root = WideNode::EMPTY;
+            root.set_bounds(0, &bin[0]);
+            root.child[0] = child_ref(&bin, 0, &mut nodes);
+            nodes.push(root);
+        } else {
+            collapse(&bin, 0, &mut nodes);
+        }
         Bvh {
             nodes,
             prim_order: ids,
@@ -269,10 +516,7 @@ impl Bvh {
 
     /// Bounds of everything in the hierarchy.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, |n| Aabb {
-            min: n.min.into(),
-            max: n.max.into(),
-        })
+        self.nodes.first().map_or(Aabb::EMPTY, WideNode::bounds)
     }
 
     /// Closest-hit traversal. `hit(slot, t_max)` intersects the primitive in leaf slot `slot`,
@@ -288,53 +532,44 @@ impl Bvh {
         if self.nodes.is_empty() {
             return t_max;
         }
-        let r = RayBoxData {
-            o: o.into(),
-            inv_d: Vec3A::ONE / Vec3A::from(d),
-        };
-        let mut stack = [0u32; 96];
+        let r = Ray4::new(o, d);
+        let mut stack = [(0u32, 0f32); STACK];
         let mut sp = 0usize;
         let mut idx = 0u32;
-        if r.hit(&self.nodes[0], t_max) == f32::INFINITY {
-            return t_max;
-        }
         loop {
             let node = &self.nodes[idx as usize];
-            if node.count > 0 {
-                for slot in node.offset..node.offset + node.count {
-                    hit(slot, &mut t_max);
+            let (tmin, mut mask) = r.hit(node, t_max);
+            let tmin = tmin.to_array();
+            // Push the children entered, sorted so that the nearest ends on top.
+            let base = sp;
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let e = (node.child[i], tmin[i]);
+                let mut j = sp;
+                while j > base && stack[j - 1].1 < e.1 {
+                    stack[j] = stack[j - 1];
+                    j -= 1;
                 }
-            } else {
-                let (l, rgt) = (idx + 1, node.offset);
-                let tl = r.hit(&self.nodes[l as usize], t_max);
-                let tr = r.hit(&self.nodes[rgt as usize], t_max);
-                match (tl < f32::INFINITY, tr < f32::INFINITY) {
-                    (true, true) => {
-                        let (near, far) = if tl <= tr { (l, rgt) } else { (rgt, l) };
-                        stack[sp] = far;
-                        sp += 1;
-                        idx = near;
-                        continue;
-                    }
-                    (true, false) => {
-                        idx = l;
-                        continue;
-                    }
-                    (false, true) => {
-                        idx = rgt;
-                        continue;
-                    }
-                    (false, false) => {}
-                }
+                stack[j] = e;
+                sp += 1;
             }
-            // Pop, skipping nodes that the closer hits found since have made irrelevant.
+            // Pop, skipping entries that the closer hits found since have made irrelevant.
             loop {
                 if sp == 0 {
                     return t_max;
                 }
                 sp -= 1;
-                idx = stack[sp];
-                if r.hit(&self.nodes[idx as usize], t_max) < f32::INFINITY {
+                let (c, t) = stack[sp];
+                if !(t < t_max) {
+                    continue;
+                }
+                if c & LEAF != 0 {
+                    for slot in leaf_range(c) {
+                        hit(slot, &mut t_max);
+                    }
+                } else {
+                    idx = c;
                     break;
                 }
             }
@@ -354,27 +589,26 @@ impl Bvh {
         if self.nodes.is_empty() {
             return false;
         }
-        let r = RayBoxData {
-            o: o.into(),
-            inv_d: Vec3A::ONE / Vec3A::from(d),
-        };
-        let mut stack = [0u32; 96];
+        let r = Ray4::new(o, d);
+        let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut idx = 0u32;
         loop {
             let node = &self.nodes[idx as usize];
-            if r.hit(node, t_max) < f32::INFINITY {
-                if node.count > 0 {
-                    for slot in node.offset..node.offset + node.count {
+            let (_, mut mask) = r.hit(node, t_max);
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let c = node.child[i];
+                if c & LEAF != 0 {
+                    for slot in leaf_range(c) {
                         if hit(slot, t_max) {
                             return true;
                         }
                     }
                 } else {
-                    stack[sp] = node.offset;
+                    stack[sp] = c;
                     sp += 1;
-                    idx += 1;
-                    continue;
                 }
             }
             if sp == 0 {
@@ -468,5 +702,7 @@ mod tests {
         let bvh = Bvh::build(&bounds);
         assert_eq!(bvh.prim_order.len(), 1000);
         assert!(Bvh::build(&[]).nodes.is_empty());
+        let one = Bvh::build(&[Aabb::from_point(Vec3::ZERO)]);
+        assert_eq!(one.prim_order, vec![0]);
     }
 }

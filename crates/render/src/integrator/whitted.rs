@@ -76,7 +76,18 @@ fn trace(
                     }
                 }
             }
-            (Some(e), None) | (None, Some(e)) => l += follow(&e, 1.0, wl, sampler),
+            (Some(e), None) | (None, Some(e)) => {
+                if specular_bounces < p.split_depth || !p.rr {
+                    l += follow(&e, 1.0, wl, sampler);
+                } else {
+                    // Russian roulette between the event and absorption, with the event's
+                    // (hero) weight as its probability: e.g. R for a metal.
+                    let q = e.weight[0].clamp(0.0, 1.0);
+                    if q >= 1.0 || (q > 0.0 && u < q) {
+                        l += follow(&e, 1.0 / q.max(f32::MIN_POSITIVE), wl, sampler);
+                    }
+                }
+            }
             (None, None) => {}
         }
         return l;
