@@ -62,8 +62,9 @@ pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
             Geometry::Mesh(mesh_from_data(obj, data, &t, face_normals, flip_normals, flip_tex)?)
         }
         "rectangle" | "cube" => {
-            let (p, n, uv, idx) = if obj.plugin == "rectangle" { rectangle_vertices() } else { cube_vertices() };
-            Geometry::Mesh(TriangleMesh::new(p, n, uv, idx, &t, flip_normals).map_err(|e| obj.error(e.to_string()))?)
+            let (p, _, uv, idx) = if obj.plugin == "rectangle" { rectangle_vertices() } else { cube_vertices() };
+            // Flat faces: the shading normal is the face normal, so no per-vertex normals.
+            Geometry::Mesh(TriangleMesh::new(p, Vec::new(), uv, idx, &t, flip_normals).map_err(|e| obj.error(e.to_string()))?)
         }
         "sphere" => {
             let c = obj.point("center")?.unwrap_or([0.0; 3]);
