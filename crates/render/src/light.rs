@@ -208,8 +208,13 @@ impl Light {
     }
 
     /// Approximate emitted power (luminance-weighted), for choosing lights proportionally.
-    pub fn power(&self, shapes: &[Shape], sphere: SceneSphere) -> f32 {
-        let disk = PI * sphere.radius * sphere.radius;
+    ///
+    /// Lights at infinity have no finite power; they are given the flux they would deliver onto
+    /// the scene's surfaces of total area `scene_area` if nothing occluded them: π·A·L̄ for an
+    /// environment and E·A/4 for a directional light (A/4 is the mean projected area of a convex
+    /// body, Cauchy's formula). pbrt's choice, the flux through the scene's bounding disk times
+    /// 4π, overrates environments in open scenes and starves the local lights.
+    pub fn power(&self, shapes: &[Shape], scene_area: f32) -> f32 {
         match self {
             Light::Area { shape, radiance } => {
                 PI * shapes[*shape as usize].area() * radiance.luminance_mean()
@@ -225,9 +230,11 @@ impl Light {
                     * (1.0 - 0.5 * (beam_width.cos() + cutoff.cos()))
                     * intensity.luminance_mean()
             }
-            Light::Directional { irradiance, .. } => disk * irradiance.luminance_mean(),
-            Light::Constant { radiance } => 4.0 * PI * disk * radiance.luminance_mean(),
-            Light::Envmap(e) => 4.0 * PI * disk * e.mean_luminance,
+            Light::Directional { irradiance, .. } => {
+                0.25 * scene_area * irradiance.luminance_mean()
+            }
+            Light::Constant { radiance } => PI * scene_area * radiance.luminance_mean(),
+            Light::Envmap(e) => PI * scene_area * e.mean_luminance,
         }
     }
 

@@ -171,9 +171,10 @@ impl Scene {
             center,
             radius: radius.max(1e-3),
         };
+        let scene_area: f32 = shapes.iter().map(|s| s.area()).sum::<f32>().max(1e-6);
         let powers: Vec<f32> = lights
             .iter()
-            .map(|l| l.power(&shapes, sphere).max(0.0))
+            .map(|l| l.power(&shapes, scene_area).max(0.0))
             .collect();
         let light_distribution = if powers.iter().any(|&p| p > 0.0 && p.is_finite()) {
             Distribution1D::new(

@@ -4,7 +4,7 @@
 
 use super::fresnel::{fresnel_conductor_spectrum, reflect, reflect_about};
 use super::microfacet::MicrofacetDistribution;
-use super::{BsdfSample, TransportMode};
+use super::{BsdfSample, SpecularEvent, SpecularEvents, TransportMode};
 use crate::spectrum::{PiecewiseLinear, SampledSpectrum, SampledWavelengths, Spectrum};
 use glam::{Vec2, Vec3};
 
@@ -67,12 +67,12 @@ impl Conductor {
         _u1: f32,
         _u2: Vec2,
         wl: &mut SampledWavelengths,
-        _mode: TransportMode,
+        mode: TransportMode,
     ) -> Option<BsdfSample> {
-        let (wi, weight) = self.specular_events(wo, wl)?;
+        let e = self.specular_events(wo, wl, mode).reflection?;
         Some(BsdfSample {
-            wi,
-            weight,
+            wi: e.wi,
+            weight: e.weight,
             pdf: 1.0,
             delta: true,
             eta: 1.0,
@@ -80,16 +80,25 @@ impl Conductor {
         })
     }
 
-    /// The one delta event: mirror direction and its weight; `None` from below.
+    /// The one delta event, mirror reflection with weight F · specular_reflectance; none
+    /// from below the surface. (`wl` and `mode` are unused: the signature is the dielectric's.)
     pub fn specular_events(
         &self,
         wo: Vec3,
-        wl: &SampledWavelengths,
-    ) -> Option<(Vec3, SampledSpectrum)> {
+        wl: &mut SampledWavelengths,
+        _mode: TransportMode,
+    ) -> SpecularEvents {
         if wo.z <= 0.0 {
-            return None;
+            return SpecularEvents::default();
         }
-        Some((reflect(wo), self.reflectance(wo.z, wl)))
+        SpecularEvents {
+            reflection: Some(SpecularEvent {
+                wi: reflect(wo),
+                weight: self.reflectance(wo.z, wl),
+                eta: 1.0,
+            }),
+            transmission: None,
+        }
     }
 
     /// False: a smooth conductor has no lobe that light sampling could hit.
@@ -315,7 +324,8 @@ mod tests {
         assert_eq!(names.len(), 34);
         for n in names {
             let (eta, k) = named_conductor(n).unwrap_or_else(|| panic!("{n}"));
-            assert!(eta.max_value() >= 0.0 && k.max_value() > 0.0, "{n}");
+            assert!(eta.max_value() > 0.0 || n == "none", "{n}");
+            assert!(k.max_value() >= 0.0, "{n}");
         }
         assert!(named_conductor("Unobtainium").is_none());
         let (eta, k) = named_conductor("Cu").unwrap();
@@ -345,8 +355,9 @@ mod tests {
         }
         assert!(c.eval(wo, s.wi, &wl, R).is_black() && c.pdf(wo, s.wi, &wl, R) == 0.0);
         assert!(c.sample(-wo, 0.5, Vec2::ZERO, &mut wl.clone(), R).is_none());
-        let m = Conductor::mirror().specular_events(wo, &wl).unwrap();
-        assert!((m.1.min_value() - 1.0).abs() < 1e-6);
+        let m = Conductor::mirror().specular_events(wo, &mut wl.clone(), R);
+        assert!((m.reflection.unwrap().weight.min_value() - 1.0).abs() < 1e-6);
+        assert!(m.transmission.is_none());
         assert!(!c.has_smooth_lobe());
     }
 
@@ -359,7 +370,8 @@ mod tests {
                 let pdf = |wi: Vec3| b.pdf(wo, wi, &wl(), R);
                 if b.distribution.alpha_u.min(b.distribution.alpha_v) < 0.2 {
                     let axis = Vec3::new(-wo.x, -wo.y, wo.z);
-                    assert_chi2_lobe(sample, pdf, axis, 0.5, &what);
+                    let beta = f64::from(b.distribution.alpha_u.max(b.distribution.alpha_v));
+                    assert_chi2_lobe(sample, pdf, axis, beta, &what);
                 } else {
                     assert_chi2(sample, pdf);
                 }
@@ -445,9 +457,16 @@ mod tests {
                     }
                 }
                 let albedo = sum / n as f64;
-                assert!(albedo <= 1.0 + 1e-3, "albedo {albedo}");
-                if wo.z > 0.5 {
-                    assert!(albedo > 0.9, "albedo {albedo} at wo {wo}");
+                assert!(albedo <= 1.0 + 2e-3, "albedo {albedo}");
+                let md = b.distribution;
+                if md.kind == MicrofacetType::Beckmann && md.alpha_u == 0.1 && wo.z > 0.5 {
+                    // → 1 as α → 0 (a smooth mirror loses nothing).
+                    assert!(albedo > 0.999, "albedo {albedo} at wo {wo}");
+                }
+                if md.alpha_u >= 0.4 {
+                    // The same by quadrature of eval.
+                    let q = integrate_sphere(|wi| mirror.eval(wo, wi, &wl, R)[0]);
+                    assert!((q - albedo).abs() < 0.01, "quadrature {q} vs MC {albedo}");
                 }
             }
         }

@@ -304,8 +304,9 @@ pub(crate) mod tests {
     use std::f64::consts::PI as PI64;
 
     /// χ² of a direction sampler against its pdf on a grid adapted to a lobe around `axis`:
-    /// cells uniform in q = t/(1+t), t = tan²(θ/2)/β², θ the angle from the axis, and in φ, so
-    /// that narrow lobes (β ≈ α/2) are resolved as well as wide ones. Returns (χ², dof).
+    /// cells uniform in φ and in q with θ = β (exp(kq) − 1), k = ln(1 + π/β), θ the angle from
+    /// the axis, so cells grow geometrically from width ≈ β at the axis to the antipode and
+    /// narrow lobes (β ≈ α/2) are resolved as well as wide ones. Returns (χ², dof).
     pub(crate) fn chi2_lobe(
         sample: impl Fn(Vec2) -> Option<Vec3>,
         pdf: impl Fn(Vec3) -> f32,
@@ -314,54 +315,81 @@ pub(crate) mod tests {
         n_samples: usize,
         seed: u64,
     ) -> (f64, usize) {
-        let (nq, np) = (20usize, 24usize);
+        let (nq, np) = (24usize, 24usize);
+        let k = (1.0 + PI64 / beta).ln();
         let (t1, t2) = orthonormal(axis);
+        let ax = axis.as_dvec3();
         let mut hist = vec![0f64; nq * np];
         let mut rng = Pcg32::new(seed, 11);
         for _ in 0..n_samples {
             let Some(d) = sample(Vec2::new(rng.uniform(), rng.uniform())) else {
                 continue;
             };
-            let d = d.as_dvec3();
-            let (x, y, z) = (d.dot(t1), d.dot(t2), d.dot(axis.as_dvec3()));
-            let theta = z.clamp(-1.0, 1.0).acos();
-            let t = (theta / 2.0).tan().powi(2) / (beta * beta);
-            let q = t / (1.0 + t);
-            let phi = y.atan2(x).rem_euclid(2.0 * PI64);
+            let d = d.as_dvec3().normalize();
+            let theta = d.dot(ax).clamp(-1.0, 1.0).acos();
+            let q = (theta / beta).ln_1p() / k;
+            let phi = d.dot(t2).atan2(d.dot(t1)).rem_euclid(2.0 * PI64);
             let (iq, ip) = (
                 (q * nq as f64) as usize,
                 (phi / (2.0 * PI64) * np as f64) as usize,
             );
             hist[iq.min(nq - 1) * np + ip.min(np - 1)] += 1.0;
         }
-        let sub = 12;
+        // Mean of pdf · sin θ · dθ/dq over a cell by the midpoint rule on sub × sub points;
+        // also whether the integrand varies much (then it is integrated again more finely).
+        let cell_mean = |iq: usize, ip: usize, sub: usize| {
+            let (mut acc, mut lo, mut hi) = (0.0f64, f64::INFINITY, 0.0f64);
+            for a in 0..sub {
+                let q = (iq as f64 + (a as f64 + 0.5) / sub as f64) / nq as f64;
+                let theta = beta * (k * q).exp_m1();
+                let jac = theta.sin().abs() * beta * k * (k * q).exp();
+                for b in 0..sub {
+                    let phi = 2.0 * PI64 * (ip as f64 + (b as f64 + 0.5) / sub as f64) / np as f64;
+                    let d = t1 * (theta.sin() * phi.cos())
+                        + t2 * (theta.sin() * phi.sin())
+                        + ax * theta.cos();
+                    let v = f64::from(pdf(d.as_vec3())) * jac;
+                    acc += v;
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            (acc / (sub * sub) as f64, hi - lo > 0.05 * hi || hi == 0.0)
+        };
+        let cell = (1.0 / nq as f64) * (2.0 * PI64 / np as f64);
         let mut expected = vec![0f64; nq * np];
         for iq in 0..nq {
             for ip in 0..np {
-                let mut acc = 0.0;
-                for a in 0..sub {
-                    let q = (iq as f64 + (a as f64 + 0.5) / sub as f64) / nq as f64;
-                    let t = q / (1.0 - q);
-                    let st = t.sqrt();
-                    let theta = 2.0 * (beta * st).atan();
-                    // dθ/dq = 2β/(1 + β²t) · 1/(2√t) · 1/(1 − q)²
-                    let dtheta =
-                        2.0 * beta / (1.0 + beta * beta * t) / (2.0 * st) / (1.0 - q).powi(2);
-                    let jac = theta.sin() * dtheta;
-                    for b in 0..sub {
-                        let phi =
-                            2.0 * PI64 * (ip as f64 + (b as f64 + 0.5) / sub as f64) / np as f64;
-                        let d = t1 * (theta.sin() * phi.cos())
-                            + t2 * (theta.sin() * phi.sin())
-                            + axis.as_dvec3() * theta.cos();
-                        acc += f64::from(pdf(d.as_vec3())) * jac;
-                    }
+                let (mut mean, varies) = cell_mean(iq, ip, 8);
+                if varies {
+                    mean = cell_mean(iq, ip, 48).0;
                 }
-                let cell = (1.0 / nq as f64) * (2.0 * PI64 / np as f64);
-                expected[iq * np + ip] = acc / (sub * sub) as f64 * cell * n_samples as f64;
+                expected[iq * np + ip] = mean * cell * n_samples as f64;
             }
         }
         chi2_from(&hist, &expected)
+    }
+
+    /// ∫ f dω over the sphere on the grid of [`chi2_lobe`] (fine near `axis`, scale β).
+    pub(crate) fn integrate_lobe(f: impl Fn(Vec3) -> f32, axis: Vec3, beta: f64) -> f64 {
+        let (nq, np) = (600usize, 256usize);
+        let k = (1.0 + PI64 / beta).ln();
+        let (t1, t2) = orthonormal(axis);
+        let ax = axis.as_dvec3();
+        let mut acc = 0.0;
+        for iq in 0..nq {
+            let q = (iq as f64 + 0.5) / nq as f64;
+            let theta = beta * (k * q).exp_m1();
+            let jac = theta.sin().abs() * beta * k * (k * q).exp();
+            for ip in 0..np {
+                let phi = 2.0 * PI64 * (ip as f64 + 0.5) / np as f64;
+                let d = t1 * (theta.sin() * phi.cos())
+                    + t2 * (theta.sin() * phi.sin())
+                    + ax * theta.cos();
+                acc += f64::from(f(d.as_vec3())) * jac;
+            }
+        }
+        acc * (1.0 / nq as f64) * (2.0 * PI64 / np as f64)
     }
 
     pub(crate) fn assert_chi2_lobe(
@@ -456,7 +484,8 @@ pub(crate) mod tests {
             assert_eq!(md.g1(Vec3::Z, Vec3::Z), 1.0);
             let graze = Vec3::new(0.999, 0.0, 0.0447).normalize();
             assert!(md.g1(graze, Vec3::Z) < md.g1(Vec3::new(0.6, 0.0, 0.8), Vec3::Z));
-            assert_eq!(md.g1(Vec3::new(0.0, 0.6, -0.8), Vec3::Z), 0.0);
+            let m = Vec3::new(-0.9, 0.0, 0.3).normalize();
+            assert_eq!(md.g1(Vec3::new(0.6, 0.0, 0.8), m), 0.0, "back of the facet");
         }
     }
 

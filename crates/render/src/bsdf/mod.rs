@@ -6,12 +6,18 @@
 //! included), and [`BsdfSample::weight`] is f·|cos θi| / pdf.
 
 pub mod conductor;
+pub mod dielectric;
 pub mod fresnel;
 pub mod microfacet;
+pub mod plastic;
 
 use crate::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
+pub use conductor::{Conductor, RoughConductor};
+pub use dielectric::{Dielectric, RoughDielectric, ThinDielectric};
 use glam::{Vec2, Vec3};
+pub use microfacet::{MicrofacetDistribution, MicrofacetType};
+pub use plastic::{Plastic, RoughPlastic};
 use std::f32::consts::FRAC_1_PI;
 
 /// What a path carries. Radiance is scaled by (nᵢ/nₜ)² across refracting interfaces; importance
@@ -71,6 +77,20 @@ pub enum Bsdf {
         /// Albedo ρ(λ) ∈ [0, 1].
         reflectance: Spectrum,
     },
+    /// A smooth metal (Mitsuba's `conductor`).
+    Conductor(Conductor),
+    /// A rough metal (Mitsuba's `roughconductor`).
+    RoughConductor(RoughConductor),
+    /// A smooth dielectric interface (Mitsuba's `dielectric`), optionally dispersive.
+    Dielectric(Dielectric),
+    /// A thin dielectric sheet (Mitsuba's `thindielectric`).
+    ThinDielectric(ThinDielectric),
+    /// A rough dielectric interface (Mitsuba's `roughdielectric`).
+    RoughDielectric(RoughDielectric),
+    /// A smooth dielectric coating over a diffuse base (Mitsuba's `plastic`).
+    Plastic(Plastic),
+    /// A rough dielectric coating over a diffuse base (Mitsuba's `roughplastic`).
+    RoughPlastic(Box<RoughPlastic>),
     /// An index-matched boundary (Mitsuba's `null`): light passes straight through. It only
     /// delimits media; as in Mitsuba's `path`, it still counts as a path vertex.
     Null,
@@ -84,6 +104,13 @@ impl Bsdf {
     pub fn is_smooth(&self) -> bool {
         match self {
             Bsdf::Diffuse { .. } => true,
+            Bsdf::Conductor(b) => b.has_smooth_lobe(),
+            Bsdf::RoughConductor(b) => b.has_smooth_lobe(),
+            Bsdf::Dielectric(b) => b.has_smooth_lobe(),
+            Bsdf::ThinDielectric(b) => b.has_smooth_lobe(),
+            Bsdf::RoughDielectric(b) => b.has_smooth_lobe(),
+            Bsdf::Plastic(b) => b.has_smooth_lobe(),
+            Bsdf::RoughPlastic(b) => b.has_smooth_lobe(),
             Bsdf::Null => false,
             Bsdf::TwoSided(b) => b.is_smooth(),
         }
@@ -97,8 +124,10 @@ impl Bsdf {
         wl: &mut SampledWavelengths,
         mode: TransportMode,
     ) -> Option<SpecularEvents> {
-        let _ = (&wl, mode);
         match self {
+            Bsdf::Conductor(b) => Some(b.specular_events(wo, wl, mode)),
+            Bsdf::Dielectric(b) => Some(b.specular_events(wo, wl, mode)),
+            Bsdf::ThinDielectric(b) => Some(b.specular_events(wo, wl, mode)),
             Bsdf::Null => Some(SpecularEvents {
                 reflection: None,
                 transmission: Some(SpecularEvent {
@@ -107,13 +136,25 @@ impl Bsdf {
                     eta: 1.0,
                 }),
             }),
-            Bsdf::Diffuse { .. } | Bsdf::TwoSided(_) => None,
+            Bsdf::TwoSided(b) => {
+                if wo.z < 0.0 {
+                    let mut e = b.specular_events(flip(wo), wl, mode)?;
+                    for ev in [&mut e.reflection, &mut e.transmission]
+                        .into_iter()
+                        .flatten()
+                    {
+                        ev.wi = flip(ev.wi);
+                    }
+                    Some(e)
+                } else {
+                    b.specular_events(wo, wl, mode)
+                }
+            }
+            _ => None,
         }
     }
 
     /// f(wo, wi)·|cos θi| at the path's wavelengths.
-    // `mode` matters to refracting BSDFs (radiance scaling), which later variants add.
-    #[allow(clippy::only_used_in_recursion)]
     pub fn eval(
         &self,
         wo: Vec3,
@@ -128,6 +169,13 @@ impl Bsdf {
                 }
                 reflectance.sample(wl) * (FRAC_1_PI * wi.z)
             }
+            Bsdf::Conductor(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::RoughConductor(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::Dielectric(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::ThinDielectric(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::RoughDielectric(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::Plastic(b) => b.eval(wo, wi, wl, mode),
+            Bsdf::RoughPlastic(b) => b.eval(wo, wi, wl, mode),
             Bsdf::Null => SampledSpectrum::zero(),
             Bsdf::TwoSided(b) => {
                 let (wo, wi) = if wo.z < 0.0 {
@@ -141,7 +189,7 @@ impl Bsdf {
     }
 
     /// Solid-angle density with which [`Bsdf::sample`] produces `wi`.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, wl: &SampledWavelengths, mode: TransportMode) -> f32 {
         match self {
             Bsdf::Diffuse { .. } => {
                 if wo.z <= 0.0 || wi.z <= 0.0 {
@@ -150,6 +198,13 @@ impl Bsdf {
                     cosine_hemisphere_pdf(wi.z)
                 }
             }
+            Bsdf::Conductor(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::RoughConductor(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::Dielectric(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::ThinDielectric(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::RoughDielectric(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::Plastic(b) => b.pdf(wo, wi, wl, mode),
+            Bsdf::RoughPlastic(b) => b.pdf(wo, wi, wl, mode),
             Bsdf::Null => 0.0,
             Bsdf::TwoSided(b) => {
                 let (wo, wi) = if wo.z < 0.0 {
@@ -157,13 +212,13 @@ impl Bsdf {
                 } else {
                     (wo, wi)
                 };
-                b.pdf(wo, wi)
+                b.pdf(wo, wi, wl, mode)
             }
         }
     }
 
     /// Samples `wi` given `wo`, with one number `u1` to choose a lobe and `u2` for the direction.
-    #[allow(clippy::only_used_in_recursion)]
+    /// A dispersive interface may terminate the secondary wavelengths of `wl`.
     pub fn sample(
         &self,
         wo: Vec3,
@@ -191,6 +246,13 @@ impl Bsdf {
                     transmission: false,
                 })
             }
+            Bsdf::Conductor(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::RoughConductor(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::Dielectric(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::ThinDielectric(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::RoughDielectric(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::Plastic(b) => b.sample(wo, u1, u2, wl, mode),
+            Bsdf::RoughPlastic(b) => b.sample(wo, u1, u2, wl, mode),
             Bsdf::Null => Some(BsdfSample {
                 wi: -wo,
                 weight: SampledSpectrum::one(),
@@ -248,9 +310,9 @@ mod tests {
                         b.sample(wo, 0.5, u, &mut wl.clone(), TransportMode::Radiance)
                             .map(|s| s.wi)
                     },
-                    |wi| b.pdf(wo, wi),
+                    |wi| b.pdf(wo, wi, &wl, TransportMode::Radiance),
                 );
-                let i = integrate_sphere(|wi| b.pdf(wo, wi));
+                let i = integrate_sphere(|wi| b.pdf(wo, wi, &wl, TransportMode::Radiance));
                 assert!((i - 1.0).abs() < 2e-3, "∫pdf = {i}");
                 let mut rng = Pcg32::new(1, 2);
                 for _ in 0..1000 {

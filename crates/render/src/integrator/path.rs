@@ -53,7 +53,7 @@ pub(super) fn li(
                     let w = if ls.delta {
                         1.0
                     } else {
-                        power_heuristic(ls.pdf, bsdf.pdf(wo, wi))
+                        power_heuristic(ls.pdf, bsdf.pdf(wo, wi, wl, TransportMode::Radiance))
                     };
                     l += throughput * f * ls.value * (w / ls.pdf);
                 }

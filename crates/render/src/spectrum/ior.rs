@@ -122,6 +122,44 @@ impl From<f32> for IorSpec {
     }
 }
 
+/// Relative index η = int/ext of an interface whose sides may disperse.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RelativeIor {
+    /// Index of the interior (the side the normal points away from).
+    pub int_ior: IorSpec,
+    /// Index of the exterior (the side the normal points to).
+    pub ext_ior: IorSpec,
+}
+
+impl RelativeIor {
+    /// True when either side disperses.
+    pub fn is_dispersive(&self) -> bool {
+        self.int_ior.is_dispersive() || self.ext_ior.is_dispersive()
+    }
+    /// η at `lambda` nm.
+    #[inline]
+    pub fn at(&self, lambda: f32) -> f32 {
+        self.int_ior.eval(lambda) / self.ext_ior.eval(lambda)
+    }
+    /// η at the hero wavelength.
+    #[inline]
+    pub fn hero(&self, wl: &SampledWavelengths) -> f32 {
+        match (&self.int_ior, &self.ext_ior) {
+            (IorSpec::Constant(i), IorSpec::Constant(e)) => i / e,
+            _ => self.at(wl.hero()),
+        }
+    }
+    /// η for a sampled event: at a dispersive interface the direction depends on λ, so only
+    /// the hero wavelength survives (pbrt-v4's `TerminateSecondary`).
+    #[inline]
+    pub fn for_sampling(&self, wl: &mut SampledWavelengths) -> f32 {
+        if self.is_dispersive() {
+            wl.terminate_secondary();
+        }
+        self.hero(wl)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

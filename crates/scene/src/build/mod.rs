@@ -5,6 +5,7 @@
 //! builder read is reported afterwards as an unknown parameter (an error, or a warning when
 //! [`BuildOptions::lenient`] is set), with file, line, plugin and parameter.
 
+mod bsdf;
 mod emitter;
 mod sensor;
 mod shape;
@@ -247,36 +248,5 @@ impl Ctx<'_> {
         self.bsdfs.push(b);
         self.bsdf_ids.insert(id, i);
         Ok(i)
-    }
-
-    fn build_bsdf(&self, obj: &Object) -> Result<Bsdf, XmlError> {
-        match obj.plugin.as_str() {
-            "diffuse" => {
-                let reflectance = spectrum::spectrum(
-                    self,
-                    obj,
-                    "reflectance",
-                    SpectrumUse::Albedo,
-                    Some(turbid_render::spectrum::Spectrum::Constant(0.5)),
-                )?
-                .unwrap();
-                Ok(Bsdf::Diffuse { reflectance })
-            }
-            "null" => Ok(Bsdf::Null),
-            "twosided" => {
-                let inner: Vec<_> = obj
-                    .children
-                    .iter()
-                    .filter(|c| self.tree.object(c.object).tag == Tag::Bsdf)
-                    .collect();
-                match inner.as_slice() {
-                    [one] => Ok(Bsdf::TwoSided(Box::new(self.build_bsdf(self.tree.object(one.object))?))),
-                    _ => Err(obj.error("twosided needs exactly one nested <bsdf> (turbid does not support a different back BSDF yet)")),
-                }
-            }
-            other => Err(obj.error(format!(
-                "unknown bsdf plugin \"{other}\" (turbid offers diffuse, twosided, null)"
-            ))),
-        }
     }
 }

@@ -1,0 +1,255 @@
+//! BSDF plugins: `diffuse`, `conductor`, `roughconductor`, `dielectric`, `thindielectric`,
+//! `roughdielectric`, `plastic`, `roughplastic`, `null`, `twosided`.
+
+use super::spectrum::{spectrum, SpectrumUse};
+use super::Ctx;
+use crate::xml::{Object, SpectrumValue, Tag, Value, XmlError};
+use turbid_render::bsdf::conductor::named_conductor;
+use turbid_render::bsdf::{
+    Bsdf, Conductor, Dielectric, MicrofacetDistribution, MicrofacetType, Plastic, RoughConductor,
+    RoughDielectric, RoughPlastic, ThinDielectric,
+};
+use turbid_render::spectrum::ior::{named_ior, IorSpec};
+use turbid_render::spectrum::Spectrum;
+
+fn albedo(ctx: &Ctx, obj: &Object, name: &str, default: f32) -> Result<Spectrum, XmlError> {
+    Ok(spectrum(
+        ctx,
+        obj,
+        name,
+        SpectrumUse::Albedo,
+        Some(Spectrum::Constant(default)),
+    )?
+    .unwrap())
+}
+
+fn positive_ior(obj: &Object, name: &str, v: f64) -> Result<f32, XmlError> {
+    if !(v > 0.0 && v.is_finite()) {
+        return Err(obj.param_error(name, format!("index of refraction {v} must be positive")));
+    }
+    Ok(v as f32)
+}
+
+/// An index of refraction: a number, a named material (Mitsuba's list), a spectrum
+/// (`value="λ:n, …"` or a file), or our dispersion laws as nested
+/// `<spectrum name=… type="cauchy">` (`a`, `b` in µm²) / `type="sellmeier"` (`b1..b3`,
+/// `c1..c3` in µm²).
+fn ior(ctx: &Ctx, obj: &Object, name: &str, default: &str) -> Result<IorSpec, XmlError> {
+    if let Some(child) = obj.child(name) {
+        let o = ctx.tree.object(child.object);
+        if o.tag != Tag::Spectrum {
+            return Err(XmlError::at(
+                child.loc.clone(),
+                Some(&obj.plugin),
+                Some(name),
+                "an index of refraction must be a number, a name or a spectrum",
+            ));
+        }
+        let f = |n: &str| -> Result<f32, XmlError> {
+            let v = o
+                .float(n)?
+                .ok_or_else(|| o.param_error(n, "missing dispersion coefficient"))?;
+            if !v.is_finite() {
+                return Err(o.param_error(n, "must be finite"));
+            }
+            Ok(v as f32)
+        };
+        let spec = match o.plugin.as_str() {
+            "cauchy" => IorSpec::Cauchy {
+                a: f("a")?,
+                b: f("b")?,
+            },
+            "sellmeier" => IorSpec::Sellmeier {
+                b: [f("b1")?, f("b2")?, f("b3")?],
+                c: [f("c1")?, f("c2")?, f("c3")?],
+            },
+            _ => {
+                let s = spectrum(ctx, obj, name, SpectrumUse::Unbounded, None)?.unwrap();
+                IorSpec::Spectrum(s)
+            }
+        };
+        for l in [360.0f32, 550.0, 830.0] {
+            let n = spec.eval(l);
+            if !(n > 0.0 && n.is_finite()) {
+                return Err(o.error(format!("the index law gives n = {n} at {l} nm")));
+            }
+        }
+        return Ok(spec);
+    }
+    match obj.value(name) {
+        None => Ok(IorSpec::Constant(
+            named_ior(default).expect("default IOR names are Mitsuba's"),
+        )),
+        Some(Value::Float(v)) => Ok(IorSpec::Constant(positive_ior(obj, name, *v)?)),
+        Some(Value::Integer(v)) => Ok(IorSpec::Constant(positive_ior(obj, name, *v as f64)?)),
+        Some(Value::String(s)) => match named_ior(s) {
+            Some(n) => Ok(IorSpec::Constant(n)),
+            None => match s.trim().parse::<f64>() {
+                Ok(v) => Ok(IorSpec::Constant(positive_ior(obj, name, v)?)),
+                Err(_) => {
+                    let names: Vec<&str> =
+                        turbid_render::spectrum::ior::named_ior_names().collect();
+                    Err(obj.param_error(
+                        name,
+                        format!("unknown material \"{s}\" (known: {})", names.join(", ")),
+                    ))
+                }
+            },
+        },
+        Some(Value::Spectrum(SpectrumValue::Uniform(v))) => {
+            Ok(IorSpec::Constant(positive_ior(obj, name, *v)?))
+        }
+        Some(Value::Spectrum(_)) => {
+            let s = spectrum(ctx, obj, name, SpectrumUse::Unbounded, None)?.unwrap();
+            if let Spectrum::Table(t) = &s {
+                if t.values().iter().any(|&v| v <= 0.0) {
+                    return Err(obj.param_error(name, "indices of refraction must be positive"));
+                }
+            }
+            Ok(IorSpec::Spectrum(s))
+        }
+        Some(other) => Err(obj.param_error(
+            name,
+            format!(
+                "expected a number, a material name or a spectrum, found <{}>",
+                other.type_name()
+            ),
+        )),
+    }
+}
+
+fn constant_ior(obj: &Object, name: &str, spec: &IorSpec) -> Result<f32, XmlError> {
+    match spec {
+        IorSpec::Constant(v) => Ok(*v),
+        _ => Err(obj.param_error(
+            name,
+            "must be a single number here (plastic coatings are not dispersive)",
+        )),
+    }
+}
+
+fn distribution(obj: &Object) -> Result<MicrofacetDistribution, XmlError> {
+    let kind = match obj.string_or("distribution", "beckmann")? {
+        "beckmann" => MicrofacetType::Beckmann,
+        "ggx" => MicrofacetType::Ggx,
+        d => return Err(obj.param_error("distribution", format!("\"{d}\" is not beckmann or ggx"))),
+    };
+    let check = |name: &str, v: f64| -> Result<f32, XmlError> {
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(obj.param_error(name, format!("roughness {v} must be non-negative")));
+        }
+        Ok(v as f32)
+    };
+    if obj.has("alpha") && (obj.has("alpha_u") || obj.has("alpha_v")) {
+        return Err(obj.param_error("alpha_u", "give either alpha or alpha_u/alpha_v"));
+    }
+    let (au, av) = if obj.has("alpha_u") || obj.has("alpha_v") {
+        let au = obj
+            .float("alpha_u")?
+            .ok_or_else(|| obj.param_error("alpha_u", "alpha_v needs alpha_u"))?;
+        let av = obj
+            .float("alpha_v")?
+            .ok_or_else(|| obj.param_error("alpha_v", "alpha_u needs alpha_v"))?;
+        (check("alpha_u", au)?, check("alpha_v", av)?)
+    } else {
+        let a = check("alpha", obj.float_or("alpha", 0.1)?)?;
+        (a, a)
+    };
+    Ok(MicrofacetDistribution::new(kind, au, av))
+}
+
+fn metal(ctx: &Ctx, obj: &Object) -> Result<(Spectrum, Spectrum), XmlError> {
+    if obj.has("eta") || obj.has("k") || obj.child("eta").is_some() || obj.child("k").is_some() {
+        if obj.has("material") {
+            return Err(obj.param_error("material", "give either material or eta and k"));
+        }
+        let eta = spectrum(
+            ctx,
+            obj,
+            "eta",
+            SpectrumUse::Unbounded,
+            Some(Spectrum::Constant(0.0)),
+        )?
+        .unwrap();
+        let k = spectrum(
+            ctx,
+            obj,
+            "k",
+            SpectrumUse::Unbounded,
+            Some(Spectrum::Constant(1.0)),
+        )?
+        .unwrap();
+        return Ok((eta, k));
+    }
+    let m = obj.string_or("material", "none")?;
+    named_conductor(m).ok_or_else(|| {
+        let names: Vec<&str> = turbid_render::bsdf::conductor::named_conductor_names().collect();
+        obj.param_error(
+            "material",
+            format!("unknown conductor \"{m}\" (known: {})", names.join(", ")),
+        )
+    })
+}
+
+impl Ctx<'_> {
+    pub(super) fn build_bsdf(&self, obj: &Object) -> Result<Bsdf, XmlError> {
+        let refl = |name: &str| albedo(self, obj, name, 1.0);
+        Ok(match obj.plugin.as_str() {
+            "diffuse" => Bsdf::Diffuse { reflectance: albedo(self, obj, "reflectance", 0.5)? },
+            "conductor" => {
+                let (eta, k) = metal(self, obj)?;
+                Bsdf::Conductor(Conductor::new(eta, k, refl("specular_reflectance")?))
+            }
+            "roughconductor" => {
+                let (eta, k) = metal(self, obj)?;
+                let d = distribution(obj)?;
+                let sv = obj.boolean_or("sample_visible", true)?;
+                Bsdf::RoughConductor(RoughConductor::new(d, eta, k, refl("specular_reflectance")?, sv))
+            }
+            "dielectric" | "thindielectric" | "roughdielectric" => {
+                let int_ior = ior(self, obj, "int_ior", "bk7")?;
+                let ext_ior = ior(self, obj, "ext_ior", "air")?;
+                let (sr, st) = (refl("specular_reflectance")?, refl("specular_transmittance")?);
+                match obj.plugin.as_str() {
+                    "dielectric" => Bsdf::Dielectric(Dielectric::new(int_ior, ext_ior, sr, st)),
+                    "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::new(int_ior, ext_ior, sr, st)),
+                    _ => {
+                        let d = distribution(obj)?;
+                        let sv = obj.boolean_or("sample_visible", true)?;
+                        Bsdf::RoughDielectric(RoughDielectric::new(d, int_ior, ext_ior, sr, st, sv))
+                    }
+                }
+            }
+            "plastic" | "roughplastic" => {
+                let int_ior = constant_ior(obj, "int_ior", &ior(self, obj, "int_ior", "polypropylene")?)?;
+                let ext_ior = constant_ior(obj, "ext_ior", &ior(self, obj, "ext_ior", "air")?)?;
+                let diffuse = albedo(self, obj, "diffuse_reflectance", 0.5)?;
+                let specular = refl("specular_reflectance")?;
+                let nonlinear = obj.boolean_or("nonlinear", false)?;
+                if obj.plugin == "plastic" {
+                    Bsdf::Plastic(Plastic::new(diffuse, specular, int_ior, ext_ior, nonlinear))
+                } else {
+                    let d = distribution(obj)?;
+                    if !d.is_isotropic() {
+                        return Err(obj.param_error("alpha_u", "roughplastic is isotropic (as in Mitsuba): use alpha"));
+                    }
+                    let sv = obj.boolean_or("sample_visible", true)?;
+                    Bsdf::RoughPlastic(Box::new(RoughPlastic::new(d, diffuse, specular, int_ior, ext_ior, nonlinear, sv)))
+                }
+            }
+            "null" => Bsdf::Null,
+            "twosided" => {
+                let inner: Vec<_> = obj.children.iter().filter(|c| self.tree.object(c.object).tag == Tag::Bsdf).collect();
+                match inner.as_slice() {
+                    [one] => Bsdf::TwoSided(Box::new(self.build_bsdf(self.tree.object(one.object))?)),
+                    _ => return Err(obj.error("twosided needs exactly one nested <bsdf> (a different back BSDF is not supported)")),
+                }
+            }
+            other => {
+                return Err(obj.error(format!(
+                    "unknown bsdf plugin \"{other}\" (turbid offers diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, null, twosided)"
+                )))
+            }
+        })
+    }
+}
