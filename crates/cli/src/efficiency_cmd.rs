@@ -44,12 +44,20 @@ pub struct EfficiencyArgs {
 }
 
 /// Applies a variant's `key=value` pairs to the scene's settings.
-fn apply_variant(base: &RenderSettings, spec: &str, default_spp: u32) -> anyhow::Result<RenderSettings> {
+fn apply_variant(
+    base: &RenderSettings,
+    spec: &str,
+    default_spp: u32,
+) -> anyhow::Result<RenderSettings> {
     let mut s = base.clone();
     let mut spp = default_spp;
     let mut whitted = match base.integrator {
         Integrator::Whitted(p) => p,
-        _ => WhittedParams { max_depth: 10, split_depth: 1, rr: true },
+        _ => WhittedParams {
+            max_depth: 10,
+            split_depth: 1,
+            rr: true,
+        },
     };
     let mut path_depth = match base.integrator {
         Integrator::Path { max_depth, .. } => max_depth,
@@ -62,7 +70,9 @@ fn apply_variant(base: &RenderSettings, spec: &str, default_spp: u32) -> anyhow:
     }
     .to_string();
     for kv in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (k, v) = kv.split_once('=').with_context(|| format!("variant \"{spec}\": \"{kv}\" is not key=value"))?;
+        let (k, v) = kv
+            .split_once('=')
+            .with_context(|| format!("variant \"{spec}\": \"{kv}\" is not key=value"))?;
         let int = || -> anyhow::Result<u32> {
             match v.parse::<i64>() {
                 Ok(-1) => Ok(u32::MAX),
@@ -89,8 +99,16 @@ fn apply_variant(base: &RenderSettings, spec: &str, default_spp: u32) -> anyhow:
             }
             Integrator::Whitted(whitted)
         }
-        "path" => Integrator::Path { max_depth: path_depth, rr_depth: 5, hide_emitters: false },
-        "direct" => Integrator::Direct { emitter_samples: 1, bsdf_samples: 1, hide_emitters: false },
+        "path" => Integrator::Path {
+            max_depth: path_depth,
+            rr_depth: 5,
+            hide_emitters: false,
+        },
+        "direct" => Integrator::Direct {
+            emitter_samples: 1,
+            bsdf_samples: 1,
+            hide_emitters: false,
+        },
         other => bail!("variant \"{spec}\": unknown integrator \"{other}\""),
     };
     s.sampler = s.sampler.with_spp(spp);
@@ -103,15 +121,23 @@ fn variance(a: &Image, b: &Image) -> f64 {
     a.pixels
         .iter()
         .zip(&b.pixels)
-        .map(|(p, q)| (0..3).map(|c| (f64::from(p[c]) - f64::from(q[c])).powi(2)).sum::<f64>())
+        .map(|(p, q)| {
+            (0..3)
+                .map(|c| (f64::from(p[c]) - f64::from(q[c])).powi(2))
+                .sum::<f64>()
+        })
         .sum::<f64>()
         / n as f64
 }
 
 pub fn run(a: EfficiencyArgs) -> anyhow::Result<()> {
     let defines = parse_defines(&a.define)?;
-    let threads = a.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()?;
     let loaded = pool.install(|| load_scene(&a.scene, &defines, &BuildOptions::default()))?;
     let variants: Vec<(String, RenderSettings)> = a
         .variants
@@ -123,8 +149,11 @@ pub fn run(a: EfficiencyArgs) -> anyhow::Result<()> {
         Some(p) => Image::read(p)?,
         None => {
             let mut s = variants[0].1.clone();
-            s.sampler = s.sampler.with_spp(a.reference_spp).with_seed(0x5eed_0f_4ef);
-            eprintln!("rendering the reference: \"{}\" at {} spp …", variants[0].0, a.reference_spp);
+            s.sampler = s.sampler.with_spp(a.reference_spp).with_seed(0x5eed_f4ef);
+            eprintln!(
+                "rendering the reference: \"{}\" at {} spp …",
+                variants[0].0, a.reference_spp
+            );
             let img = pool.install(|| render(&loaded.scene, &s, &|_, _| {}).0.develop());
             if let Some(out) = &a.save_reference {
                 img.write(out, 0.0)?;
@@ -134,10 +163,19 @@ pub fn run(a: EfficiencyArgs) -> anyhow::Result<()> {
     };
     let film = &loaded.settings.film.crop_size;
     if reference.width != film.x || reference.height != film.y {
-        bail!("the reference is {}×{}, the scene renders {}×{}", reference.width, reference.height, film.x, film.y);
+        bail!(
+            "the reference is {}×{}, the scene renders {}×{}",
+            reference.width,
+            reference.height,
+            film.x,
+            film.y
+        );
     }
 
-    println!("{:<44} {:>6} {:>10} {:>12} {:>14} {:>10}", "variant", "spp", "time (s)", "variance", "1/(var·time)", "relative");
+    println!(
+        "{:<44} {:>6} {:>10} {:>12} {:>14} {:>10}",
+        "variant", "spp", "time (s)", "variance", "1/(var·time)", "relative"
+    );
     let mut first_eff = None;
     for (name, s) in &variants {
         let t = Instant::now();
@@ -146,7 +184,10 @@ pub fn run(a: EfficiencyArgs) -> anyhow::Result<()> {
         let var = variance(&img, &reference);
         let eff = 1.0 / (var * secs).max(1e-300);
         let rel = eff / *first_eff.get_or_insert(eff);
-        println!("{name:<44} {:>6} {secs:>10.3} {var:>12.4e} {eff:>14.4e} {rel:>10.2}", s.sampler.spp());
+        println!(
+            "{name:<44} {:>6} {secs:>10.3} {var:>12.4e} {eff:>14.4e} {rel:>10.2}",
+            s.sampler.spp()
+        );
     }
     Ok(())
 }

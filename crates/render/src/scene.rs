@@ -278,7 +278,7 @@ impl Scene {
         };
         SurfaceInteraction {
             sp,
-            frame: Frame::from_normal(sp.ns),
+            frame: Frame::from_normal_and_tangent(sp.ns, sp.dpdu),
             shape: hit.shape,
             t: hit.t,
         }

@@ -318,7 +318,11 @@ impl ColourModel {
             let mut alpha = 1.0;
             let mut accepted = false;
             for _ in 0..=LINE_SEARCH_HALVINGS {
-                let mut trial = [c[0] - alpha * step[0], c[1] - alpha * step[1], c[2] - alpha * step[2]];
+                let mut trial = [
+                    c[0] - alpha * step[0],
+                    c[1] - alpha * step[1],
+                    c[2] - alpha * step[2],
+                ];
                 {
                     let largest = trial[0].max(trial[1]).max(trial[2]);
                     if largest > MAX_COEFFICIENT {
@@ -511,8 +515,7 @@ fn optimise_table(model: &ColourModel) -> Table {
 
 /// Serialises the table in the little-endian format documented in the runtime module.
 fn encode(table: &Table) -> Vec<u8> {
-    let mut bytes =
-        Vec::with_capacity(16 + 4 * (table.scale.len() + table.coefficients.len()));
+    let mut bytes = Vec::with_capacity(16 + 4 * (table.scale.len() + table.coefficients.len()));
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     bytes.extend_from_slice(&(RESOLUTION as u32).to_le_bytes());
@@ -536,7 +539,12 @@ mod tests {
     fn analytic_jacobian_matches_central_differences() {
         let model = ColourModel::new().unwrap();
         let target = [0.3, 0.5, 0.2];
-        for c in [[0.0, 0.0, 0.0], [3.0, -2.0, 0.5], [-20.0, 15.0, -4.0], [1.0, 1.0, -8.0]] {
+        for c in [
+            [0.0, 0.0, 0.0],
+            [3.0, -2.0, 0.5],
+            [-20.0, 15.0, -4.0],
+            [1.0, 1.0, -8.0],
+        ] {
             let (rgb, d_rgb) = model.spectrum_rgb(c);
             let (_, d_lab) = model.lab(rgb);
             let analytic = mat_mul(&d_lab, &d_rgb);

@@ -68,6 +68,8 @@ impl Disk {
             n: self.normal,
             ns: self.normal,
             uv,
+            // Mitsuba's disk: u is the radius, so ∂p/∂u points outwards.
+            dpdu: self.to_world.vector(Vec3::new(phi.cos(), phi.sin(), 0.0)),
         }
     }
 

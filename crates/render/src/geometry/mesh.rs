@@ -162,7 +162,19 @@ impl TriangleMesh {
         } else {
             b[0] * self.uvs[ia] + b[1] * self.uvs[ib] + b[2] * self.uvs[ic]
         };
-        SurfacePoint { p, n, ns, uv }
+        // ∂p/∂u from the texture parameterisation (pbrt-v4 §6.5.3); none without uvs.
+        let dpdu = if self.uvs.is_empty() {
+            Vec3::ZERO
+        } else {
+            let (duv02, duv12) = (self.uvs[ia] - self.uvs[ic], self.uvs[ib] - self.uvs[ic]);
+            let det = duv02.x * duv12.y - duv02.y * duv12.x;
+            if det.abs() < 1e-12 {
+                Vec3::ZERO
+            } else {
+                ((pa - pc) * duv12.y - (pb - pc) * duv02.y) / det
+            }
+        };
+        SurfacePoint { p, n, ns, uv, dpdu }
     }
 
     /// A point uniformly distributed over the mesh's area (pdf 1/area): a triangle chosen in

@@ -153,6 +153,22 @@ impl Frame {
         let t = Vec3::new(b, sign + n.y * n.y * a, -n.y);
         Self { s, t, n }
     }
+    /// A frame around `n` whose first tangent follows `dpdu` projected onto the tangent plane
+    /// (Gram–Schmidt, as Mitsuba's shading frame); any frame when `dpdu` is (nearly) normal.
+    #[inline]
+    pub fn from_normal_and_tangent(n: Vec3, dpdu: Vec3) -> Self {
+        let s = dpdu - n * n.dot(dpdu);
+        let len2 = s.length_squared();
+        if !(len2 > 1e-12 * dpdu.length_squared().max(1e-30)) {
+            return Self::from_normal(n);
+        }
+        let s = s / len2.sqrt();
+        Self {
+            s,
+            t: n.cross(s),
+            n,
+        }
+    }
     /// World → local.
     #[inline]
     pub fn to_local(&self, v: Vec3) -> Vec3 {
@@ -249,4 +265,7 @@ pub struct SurfacePoint {
     pub ns: Vec3,
     /// Texture coordinates.
     pub uv: glam::Vec2,
+    /// ∂p/∂u, the direction of the shading frame's first tangent (Mitsuba's `dp_du`); zero
+    /// when the parameterisation gives none.
+    pub dpdu: Vec3,
 }

@@ -60,7 +60,15 @@ impl Sphere {
         }
         let uv = Vec2::new(phi / (2.0 * PI), local.z.clamp(-1.0, 1.0).acos() / PI);
         let n = if self.flip_normals { -local } else { local };
-        SurfacePoint { p, n, ns: n, uv }
+        // Mitsuba's sphere: u follows φ around z, so ∂p/∂u ∝ (−y, x, 0).
+        let dpdu = Vec3::new(-local.y, local.x, 0.0);
+        SurfacePoint {
+            p,
+            n,
+            ns: n,
+            uv,
+            dpdu,
+        }
     }
 
     /// Surface area.

@@ -47,7 +47,10 @@ pub(super) fn li(
         let w = if ls.delta {
             1.0
         } else {
-            power_heuristic(ls.pdf * frac_light, bsdf.pdf(wo, wi, wl, TransportMode::Radiance) * frac_bsdf)
+            power_heuristic(
+                ls.pdf * frac_light,
+                bsdf.pdf(wo, wi, wl, TransportMode::Radiance) * frac_bsdf,
+            )
         };
         l += f * ls.value * (w / (ls.pdf * emitter_samples as f32));
     }
