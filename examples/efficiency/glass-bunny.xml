@@ -3,7 +3,7 @@
      Run: turbid efficiency examples/efficiency/glass-bunny.xml with the variants in docs/efficiency.md. -->
 <scene version="3.0.0">
     <default name="spp" value="10"/>
-    <default name="res" value="128"/>
+    <default name="res" value="256"/>
     <integrator type="whitted">
         <integer name="max_depth" value="11"/><integer name="split_depth" value="0"/><boolean name="rr" value="true"/>
     </integrator>
@@ -23,16 +23,6 @@
     <shape type="obj">
         <string name="filename" value="../meshes/stanford-bunny.obj"/>
         <bsdf type="dielectric"><string name="int_ior" value="bk7"/><string name="ext_ior" value="air"/></bsdf>
-    </shape>
-    <shape type="rectangle">
-        <transform name="to_world">
-            <scale value="2"/>
-            <rotate x="1" angle="-90"/>
-            <translate y="0.0333"/>
-        </transform>
-        <bsdf type="diffuse">
-            <rgb name="reflectance" value="0.5, 0.5, 0.5"/>
-        </bsdf>
     </shape>
     <emitter type="constant">
         <rgb name="radiance" value="0.9, 0.55, 0.2"/>

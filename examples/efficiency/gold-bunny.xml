@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- The lecture's efficiency study: a golden (Au) bunny on a grey floor under a flatly coloured sky (the lecture, slide 8: 10 spp, RR without splitting vs splitting on 1 or 2 reflections).
+<!-- The lecture's efficiency study: a golden (Au) bunny in front of a flatly coloured background (the lecture, slide 8: 10 spp, RR without splitting vs splitting on 1 or 2 reflections).
      Run: turbid efficiency examples/efficiency/gold-bunny.xml with the variants in docs/efficiency.md. -->
 <scene version="3.0.0">
     <default name="spp" value="10"/>
-    <default name="res" value="128"/>
+    <default name="res" value="256"/>
     <integrator type="whitted">
         <integer name="max_depth" value="10"/><integer name="split_depth" value="0"/><boolean name="rr" value="true"/>
     </integrator>
@@ -23,16 +23,6 @@
     <shape type="obj">
         <string name="filename" value="../meshes/stanford-bunny.obj"/>
         <bsdf type="conductor"><string name="material" value="Au"/></bsdf>
-    </shape>
-    <shape type="rectangle">
-        <transform name="to_world">
-            <scale value="2"/>
-            <rotate x="1" angle="-90"/>
-            <translate y="0.0333"/>
-        </transform>
-        <bsdf type="diffuse">
-            <rgb name="reflectance" value="0.5, 0.5, 0.5"/>
-        </bsdf>
     </shape>
     <emitter type="constant">
         <rgb name="radiance" value="0.35, 0.45, 0.6"/>

@@ -1,0 +1,155 @@
+//! The builder: Mitsuba plugins become the right render types, and bad values are errors that
+//! name file, line and parameter.
+
+use std::path::Path;
+use turbid_render::bsdf::Bsdf;
+use turbid_render::integrator::Integrator;
+use turbid_render::light::Light;
+use turbid_render::spectrum::Spectrum;
+use turbid_scene::build::{build_scene, BuildOptions, LoadedScene};
+use turbid_scene::xml::{load_str, XmlError};
+
+fn scene(body: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+<sensor type="perspective"><float name="fov" value="45"/><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>
+{body}
+</scene>"#
+    )
+}
+
+fn build(body: &str) -> Result<LoadedScene, XmlError> {
+    let tree = load_str(&scene(body), Path::new("test.xml"), &[])?;
+    build_scene(&tree, &BuildOptions::default())
+}
+
+fn first_bsdf(body: &str) -> Bsdf {
+    build(&format!(r#"<shape type="sphere">{body}</shape>"#))
+        .unwrap()
+        .scene
+        .bsdfs[0]
+        .clone()
+}
+
+#[test]
+fn bsdf_plugins() {
+    assert!(
+        matches!(first_bsdf(r#"<bsdf type="diffuse"/>"#), Bsdf::Diffuse { reflectance: Spectrum::Constant(v) } if v == 0.5)
+    );
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="conductor"><string name="material" value="Au"/></bsdf>"#),
+        Bsdf::Conductor(_)
+    ));
+    assert!(matches!(
+        first_bsdf(
+            r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>"#
+        ),
+        Bsdf::RoughConductor(_)
+    ));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="dielectric"><string name="int_ior" value="water"/></bsdf>"#),
+        Bsdf::Dielectric(_)
+    ));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="thindielectric"/>"#),
+        Bsdf::ThinDielectric(_)
+    ));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="roughdielectric"><float name="alpha" value="0.2"/></bsdf>"#),
+        Bsdf::RoughDielectric(_)
+    ));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="plastic"/>"#),
+        Bsdf::Plastic(_)
+    ));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="roughplastic"/>"#),
+        Bsdf::RoughPlastic(_)
+    ));
+    assert!(matches!(first_bsdf(r#"<bsdf type="null"/>"#), Bsdf::Null));
+    assert!(matches!(
+        first_bsdf(r#"<bsdf type="twosided"><bsdf type="diffuse"/></bsdf>"#),
+        Bsdf::TwoSided(_)
+    ));
+    // Dispersion laws and spectra as indices.
+    let b = first_bsdf(
+        r#"<bsdf type="dielectric"><spectrum name="int_ior" type="cauchy"><float name="a" value="1.5"/><float name="b" value="0.0042"/></spectrum></bsdf>"#,
+    );
+    let Bsdf::Dielectric(d) = b else { panic!() };
+    assert!(d.is_dispersive());
+    let b = first_bsdf(
+        r#"<bsdf type="dielectric"><spectrum name="int_ior" value="400:1.53, 700:1.51"/></bsdf>"#,
+    );
+    let Bsdf::Dielectric(d) = b else { panic!() };
+    assert!(d.is_dispersive());
+}
+
+#[test]
+fn emitter_and_integrator_plugins() {
+    let s = build(
+        r#"<integrator type="whitted"><integer name="split_depth" value="2"/><boolean name="rr" value="false"/></integrator>
+<emitter type="point"><point name="position" value="0, 1, 0"/></emitter>
+<emitter type="spot"><float name="cutoff_angle" value="30"/></emitter>
+<emitter type="directional"><vector name="direction" value="0, -1, 0"/><float name="irradiance" value="2"/></emitter>
+<emitter type="constant"><rgb name="radiance" value="0.1, 0.2, 0.3"/></emitter>
+<shape type="rectangle"><emitter type="area"><spectrum name="radiance" value="400:1, 700:2"/></emitter></shape>"#,
+    )
+    .unwrap();
+    assert!(
+        matches!(s.settings.integrator, Integrator::Whitted(p) if p.split_depth == 2 && !p.rr && p.max_depth == 10)
+    );
+    assert_eq!(s.scene.lights.len(), 5);
+    assert!(
+        matches!(s.scene.lights[2], Light::Directional { irradiance: Spectrum::D65 { scale }, .. } if scale == 2.0)
+    );
+    assert!(matches!(
+        &s.scene.lights[4],
+        Light::Area {
+            radiance: Spectrum::Table(_),
+            ..
+        }
+    ));
+}
+
+fn error(body: &str) -> String {
+    build(body).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_values_name_line_and_parameter() {
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="dielectric"><string name="int_ior" value="unobtainium"/></bsdf></shape>"#,
+    );
+    assert!(
+        e.starts_with("test.xml:3:") && e.contains("int_ior") && e.contains("unobtainium"),
+        "{e}"
+    );
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="conductor"><string name="material" value="Kryptonite"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("material") && e.contains("Kryptonite"), "{e}");
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="roughconductor"><float name="alpha" value="-1"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("alpha"), "{e}");
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("distribution") && e.contains("phong"), "{e}");
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="dielectric"><float name="int_ior" value="0"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("int_ior"), "{e}");
+    let e = error(
+        r#"<emitter type="spot"><float name="cutoff_angle" value="30"/><float name="beam_width" value="40"/></emitter>"#,
+    );
+    assert!(e.contains("beam_width"), "{e}");
+    let e = error(r#"<integrator type="path"><integer name="max_depth" value="-7"/></integrator>"#);
+    assert!(e.contains("max_depth"), "{e}");
+    let e = error(r#"<integrator type="volpath"/>"#);
+    assert!(e.contains("volpath"), "{e}");
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="diffuse"><float name="reflectance" value="1.5"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("reflectance") && e.contains("[0, 1]"), "{e}");
+}
