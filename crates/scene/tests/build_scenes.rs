@@ -153,3 +153,18 @@ fn bad_values_name_line_and_parameter() {
     );
     assert!(e.contains("reflectance") && e.contains("[0, 1]"), "{e}");
 }
+
+#[test]
+fn default_bsdf_is_black_on_emitters() {
+    let s =
+        build(r#"<shape type="sphere"/><shape type="rectangle"><emitter type="area"/></shape>"#)
+            .unwrap();
+    let refl = |i: usize| match &s.scene.bsdfs[s.scene.shapes[i].bsdf as usize] {
+        Bsdf::Diffuse {
+            reflectance: Spectrum::Constant(v),
+        } => *v,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(refl(0), 0.5);
+    assert_eq!(refl(1), 0.0);
+}

@@ -118,9 +118,11 @@ pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
     let bsdf = match bsdf {
         Some(b) => b,
         None => {
-            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5.
+            // Mitsuba 3 (Shape's constructor): a shape without a BSDF is diffuse 0.5, or diffuse
+            // 0 (black) when it carries an emitter.
+            let r = if area.is_some() { 0.0 } else { 0.5 };
             ctx.bsdfs.push(Bsdf::Diffuse {
-                reflectance: Spectrum::Constant(0.5),
+                reflectance: Spectrum::Constant(r),
             });
             ctx.bsdfs.len() as u32 - 1
         }
