@@ -3,6 +3,7 @@
 mod efficiency_cmd;
 mod mie_cmd;
 mod render_cmd;
+mod waves_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -27,6 +28,8 @@ enum Command {
     Efficiency(efficiency_cmd::EfficiencyArgs),
     /// Lorenz-Mie scattering of a sphere or a particle population.
     Mie(mie_cmd::MieArgs),
+    /// Wind-driven ocean waves: synthesize a patch, print its statistics, write a mesh.
+    Waves(waves_cmd::WavesArgs),
 }
 
 fn main() {
@@ -35,6 +38,7 @@ fn main() {
         Command::Render(a) => render_cmd::run(a),
         Command::Efficiency(a) => efficiency_cmd::run(a),
         Command::Mie(a) => mie_cmd::run(a),
+        Command::Waves(a) => waves_cmd::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
