@@ -8,8 +8,8 @@ use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 use turbid_ocean::{
-    cox_munk, u12_5, DirectionalSpectrum, Elfouhaily, Jonswap, Mesh, OceanPatch, PatchParams,
-    Spectrum, Spreading,
+    cox_munk, u12_5, DirectionalSpectrum, Mesh, OceanPatch, PatchParams, SeaState, Spectrum,
+    Spreading,
 };
 
 /// Arguments of `turbid waves`.
@@ -73,43 +73,19 @@ pub struct WavesArgs {
 }
 
 fn spectrum_of(a: &WavesArgs) -> Result<Spectrum> {
-    let u = a.wind;
-    let jonswap = || Jonswap {
+    Spectrum::from_sea_state(&SeaState {
+        spectrum: &a.spectrum,
+        wind_speed: a.wind,
+        fetch: a.fetch,
+        depth: a.depth,
         gamma: a.gamma,
-        ..Jonswap::new(u, a.fetch.unwrap_or(1e5))
-    };
-    Ok(match a.spectrum.to_ascii_lowercase().as_str() {
-        "pierson-moskowitz" | "pm" => Spectrum::PiersonMoskowitz { wind_speed: u },
-        "phillips" => Spectrum::Phillips {
-            wind_speed: u,
-            alpha: turbid_ocean::spectrum::PHILLIPS_ALPHA,
-        },
-        "jonswap" | "tma" => match (a.depth, a.spectrum.eq_ignore_ascii_case("tma")) {
-            (Some(depth), _) => Spectrum::Tma {
-                jonswap: jonswap(),
-                depth,
-            },
-            (None, true) => bail!("--spectrum tma needs --depth"),
-            (None, false) => Spectrum::Jonswap(jonswap()),
-        },
-        "elfouhaily" => Spectrum::Elfouhaily(match a.fetch {
-            Some(f) => Elfouhaily::with_fetch(u, f),
-            None => Elfouhaily::fully_developed(u),
-        }),
-        s => {
-            bail!("unknown --spectrum {s} (pierson-moskowitz, jonswap, tma, phillips, elfouhaily)")
-        }
     })
+    .map_err(|e| anyhow::anyhow!("--spectrum: {e}"))
 }
 
 fn spreading_of(a: &WavesArgs) -> Result<Spreading> {
-    Ok(match a.spreading.to_ascii_lowercase().as_str() {
-        "mitsuyasu" => Spreading::Mitsuyasu,
-        "hasselmann" => Spreading::Hasselmann,
-        "donelan-banner" | "donelan" => Spreading::DonelanBanner,
-        "cos2s" => Spreading::Cos2s { s: a.spreading_s },
-        s => bail!("unknown --spreading {s} (mitsuyasu, hasselmann, donelan-banner, cos2s)"),
-    })
+    Spreading::from_name(&a.spreading, a.spreading_s)
+        .map_err(|e| anyhow::anyhow!("--spreading: {e}"))
 }
 
 fn write_heightmap(patch: &OceanPatch, path: &std::path::Path) -> Result<(f32, f32)> {

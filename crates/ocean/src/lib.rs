@@ -22,6 +22,6 @@ pub use directional::DirectionalSpectrum;
 pub use dispersion::G;
 pub use elfouhaily::{cox_munk, u12_5, Elfouhaily, SlopeVariance};
 pub use mesh::Mesh;
-pub use spectrum::{Jonswap, Spectrum};
+pub use spectrum::{Jonswap, SeaState, Spectrum};
 pub use spreading::Spreading;
 pub use synthesis::{Fields, OceanPatch, PatchParams, PatchStats};

@@ -123,3 +123,21 @@ mod tests {
         }
     }
 }
+
+impl Spreading {
+    /// The spreading function by name: `mitsuyasu`, `hasselmann`, `donelan-banner`, or `cos2s`
+    /// with exponent `s`.
+    pub fn from_name(name: &str, s: f64) -> Result<Spreading, String> {
+        Ok(match name.to_ascii_lowercase().as_str() {
+            "mitsuyasu" => Spreading::Mitsuyasu,
+            "hasselmann" => Spreading::Hasselmann,
+            "donelan-banner" | "donelan" => Spreading::DonelanBanner,
+            "cos2s" => Spreading::Cos2s { s },
+            other => {
+                return Err(format!(
+                    "unknown spreading \"{other}\" (mitsuyasu, hasselmann, donelan-banner, cos2s)"
+                ))
+            }
+        })
+    }
+}

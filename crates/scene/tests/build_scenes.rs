@@ -168,3 +168,24 @@ fn default_bsdf_is_black_on_emitters() {
     assert_eq!(refl(0), 0.5);
     assert_eq!(refl(1), 0.0);
 }
+
+#[test]
+fn ocean_shape_with_automatic_roughness() {
+    let s = build(
+        r#"<shape type="ocean"><float name="wind_speed" value="10"/><integer name="resolution" value="32"/><float name="size" value="50"/>
+<bsdf type="roughdielectric"><string name="alpha" value="auto"/><string name="int_ior" value="water"/></bsdf></shape>"#,
+    )
+    .unwrap();
+    assert_eq!(s.scene.primitive_count(), 2 * 32 * 32);
+    let Bsdf::RoughDielectric(_) = &s.scene.bsdfs[0] else {
+        panic!("{:?}", s.scene.bsdfs[0])
+    };
+    let e = error(
+        r#"<shape type="sphere"><bsdf type="roughdielectric"><string name="alpha" value="auto"/></bsdf></shape>"#,
+    );
+    assert!(e.contains("alpha") && e.contains("ocean"), "{e}");
+    let e = error(r#"<shape type="ocean"><float name="wind_speed" value="-3"/></shape>"#);
+    assert!(e.contains("wind_speed"), "{e}");
+    let e = error(r#"<shape type="ocean"><string name="spectrum" value="tma"/></shape>"#);
+    assert!(e.contains("spectrum") && e.contains("depth"), "{e}");
+}

@@ -128,7 +128,7 @@ fn constant_ior(obj: &Object, name: &str, spec: &IorSpec) -> Result<f32, XmlErro
     }
 }
 
-fn distribution(obj: &Object) -> Result<MicrofacetDistribution, XmlError> {
+fn distribution(obj: &Object, auto_alpha: Option<f32>) -> Result<MicrofacetDistribution, XmlError> {
     let kind = match obj.string_or("distribution", "beckmann")? {
         "beckmann" => MicrofacetType::Beckmann,
         "ggx" => MicrofacetType::Ggx,
@@ -151,6 +151,22 @@ fn distribution(obj: &Object) -> Result<MicrofacetDistribution, XmlError> {
             .float("alpha_v")?
             .ok_or_else(|| obj.param_error("alpha_v", "alpha_u needs alpha_v"))?;
         (check("alpha_u", au)?, check("alpha_v", av)?)
+    } else if let Some(Value::String(a)) = obj.value("alpha") {
+        // Our extension: on an `ocean` shape, the slope variance the wave grid does not resolve.
+        match (a.as_str(), auto_alpha) {
+            ("auto", Some(a)) => (a, a),
+            ("auto", None) => {
+                return Err(obj.param_error(
+                    "alpha",
+                    "alpha=\"auto\" is only known for the BSDF of an ocean shape",
+                ))
+            }
+            (other, _) => {
+                return Err(
+                    obj.param_error("alpha", format!("\"{other}\" is not a number or \"auto\""))
+                )
+            }
+        }
     } else {
         let a = check("alpha", obj.float_or("alpha", 0.1)?)?;
         (a, a)
@@ -202,7 +218,7 @@ impl Ctx<'_> {
             }
             "roughconductor" => {
                 let (eta, k) = metal(self, obj)?;
-                let d = distribution(obj)?;
+                let d = distribution(obj, self.auto_alpha)?;
                 let sv = obj.boolean_or("sample_visible", true)?;
                 Bsdf::RoughConductor(RoughConductor::new(d, eta, k, refl("specular_reflectance")?, sv))
             }
@@ -214,7 +230,7 @@ impl Ctx<'_> {
                     "dielectric" => Bsdf::Dielectric(Dielectric::new(int_ior, ext_ior, sr, st)),
                     "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::new(int_ior, ext_ior, sr, st)),
                     _ => {
-                        let d = distribution(obj)?;
+                        let d = distribution(obj, self.auto_alpha)?;
                         let sv = obj.boolean_or("sample_visible", true)?;
                         Bsdf::RoughDielectric(RoughDielectric::new(d, int_ior, ext_ior, sr, st, sv))
                     }
@@ -229,7 +245,7 @@ impl Ctx<'_> {
                 if obj.plugin == "plastic" {
                     Bsdf::Plastic(Plastic::new(diffuse, specular, int_ior, ext_ior, nonlinear))
                 } else {
-                    let d = distribution(obj)?;
+                    let d = distribution(obj, self.auto_alpha)?;
                     if !d.is_isotropic() {
                         return Err(obj.param_error("alpha_u", "roughplastic is isotropic (as in Mitsuba): use alpha"));
                     }

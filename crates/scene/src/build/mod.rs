@@ -7,6 +7,7 @@
 
 mod bsdf;
 mod emitter;
+mod ocean;
 mod sensor;
 mod shape;
 pub mod spectrum;
@@ -49,6 +50,8 @@ pub(crate) struct Ctx<'a> {
     bsdf_ids: HashMap<ObjectId, u32>,
     pub shapes: Vec<Shape>,
     pub lights: Vec<Light>,
+    /// Roughness that `alpha="auto"` stands for while the BSDF of an `ocean` shape is built.
+    pub auto_alpha: Option<f32>,
 }
 
 /// Reads and builds the scene file `path` with the `-D` style `defines`.
@@ -73,6 +76,7 @@ pub fn build_scene(tree: &SceneTree, options: &BuildOptions) -> Result<LoadedSce
         bsdf_ids: HashMap::new(),
         shapes: Vec::new(),
         lights: Vec::new(),
+        auto_alpha: None,
     };
     let mut integrator: Option<Integrator> = None;
     let mut sensor: Option<&Object> = None;

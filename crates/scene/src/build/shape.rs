@@ -48,6 +48,7 @@ fn mesh_from_data(
 pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
     let t = to_world(obj, "to_world")?;
     let flip_normals = obj.boolean_or("flip_normals", false)?;
+    let mut auto_alpha = None;
     let geometry = match obj.plugin.as_str() {
         "obj" | "ply" => {
             let filename = obj.string("filename")?.ok_or_else(|| obj.param_error("filename", "a mesh needs a filename"))?;
@@ -81,9 +82,15 @@ pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
             Geometry::Sphere(Sphere { center, radius: r as f32 * axes[0], flip_normals })
         }
         "disk" => Geometry::Disk(Disk::new(t, flip_normals)),
+        "ocean" => {
+            let (mesh, unresolved) = super::ocean::build_ocean(obj, &t, flip_normals)?;
+            // Beckmann: each slope component has variance α²/2, so α² = σ_u² + σ_c².
+            auto_alpha = Some(unresolved.sqrt() as f32);
+            Geometry::Mesh(mesh)
+        }
         other => {
             return Err(obj.error(format!(
-                "unknown shape plugin \"{other}\" (turbid offers obj, ply, rectangle, cube, sphere, disk)"
+                "unknown shape plugin \"{other}\" (turbid offers obj, ply, rectangle, cube, sphere, disk, ocean)"
             )))
         }
     };
@@ -97,7 +104,10 @@ pub(super) fn build_shape(ctx: &mut Ctx, obj: &Object) -> Result<(), XmlError> {
                 if bsdf.is_some() {
                     return Err(c.error("a shape takes one <bsdf>"));
                 }
-                bsdf = Some(ctx.bsdf(child.object)?);
+                ctx.auto_alpha = auto_alpha;
+                let b = ctx.bsdf(child.object);
+                ctx.auto_alpha = None;
+                bsdf = Some(b?);
             }
             Tag::Emitter => {
                 if area.is_some() {
