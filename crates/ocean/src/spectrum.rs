@@ -182,6 +182,63 @@ impl Spectrum {
     }
 }
 
+/// The sea-state choices of the CLI and the scene format, by name.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeaState<'a> {
+    /// Spectrum name: `pierson-moskowitz` (`pm`), `jonswap`, `tma`, `phillips`, `elfouhaily`.
+    pub spectrum: &'a str,
+    /// Wind speed at 10 m, m/s.
+    pub wind_speed: f64,
+    /// Fetch, m (JONSWAP and TMA default to 100 km; Elfouhaily fully developed without it).
+    pub fetch: Option<f64>,
+    /// Water depth, m (makes JONSWAP into TMA; TMA needs it).
+    pub depth: Option<f64>,
+    /// JONSWAP peak enhancement γ.
+    pub gamma: f64,
+}
+
+impl Spectrum {
+    /// The spectrum a [`SeaState`] names, or a message saying what is wrong.
+    pub fn from_sea_state(s: &SeaState) -> Result<Spectrum, String> {
+        let u = s.wind_speed;
+        if !(u > 0.0 && u.is_finite()) {
+            return Err(format!("wind speed {u} m/s must be positive"));
+        }
+        if let Some(f) = s.fetch {
+            if !(f > 0.0 && f.is_finite()) {
+                return Err(format!("fetch {f} m must be positive"));
+            }
+        }
+        if let Some(d) = s.depth {
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(format!("depth {d} m must be positive"));
+            }
+        }
+        let jonswap = || Jonswap {
+            gamma: s.gamma,
+            ..Jonswap::new(u, s.fetch.unwrap_or(1e5))
+        };
+        Ok(match s.spectrum.to_ascii_lowercase().as_str() {
+            "pierson-moskowitz" | "pm" => Spectrum::PiersonMoskowitz { wind_speed: u },
+            "phillips" => Spectrum::Phillips { wind_speed: u, alpha: PHILLIPS_ALPHA },
+            "jonswap" | "tma" => match (s.depth, s.spectrum.eq_ignore_ascii_case("tma")) {
+                (Some(depth), _) => Spectrum::Tma { jonswap: jonswap(), depth },
+                (None, true) => return Err("the tma spectrum needs a depth".into()),
+                (None, false) => Spectrum::Jonswap(jonswap()),
+            },
+            "elfouhaily" => Spectrum::Elfouhaily(match s.fetch {
+                Some(f) => crate::Elfouhaily::with_fetch(u, f),
+                None => crate::Elfouhaily::fully_developed(u),
+            }),
+            other => {
+                return Err(format!(
+                    "unknown spectrum \"{other}\" (pierson-moskowitz, jonswap, tma, phillips, elfouhaily)"
+                ))
+            }
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,62 +304,5 @@ mod tests {
             depth: 10.0,
         };
         assert!(tma.m0() < Spectrum::Jonswap(j).m0());
-    }
-}
-
-/// The sea-state choices of the CLI and the scene format, by name.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SeaState<'a> {
-    /// Spectrum name: `pierson-moskowitz` (`pm`), `jonswap`, `tma`, `phillips`, `elfouhaily`.
-    pub spectrum: &'a str,
-    /// Wind speed at 10 m, m/s.
-    pub wind_speed: f64,
-    /// Fetch, m (JONSWAP and TMA default to 100 km; Elfouhaily fully developed without it).
-    pub fetch: Option<f64>,
-    /// Water depth, m (makes JONSWAP into TMA; TMA needs it).
-    pub depth: Option<f64>,
-    /// JONSWAP peak enhancement γ.
-    pub gamma: f64,
-}
-
-impl Spectrum {
-    /// The spectrum a [`SeaState`] names, or a message saying what is wrong.
-    pub fn from_sea_state(s: &SeaState) -> Result<Spectrum, String> {
-        let u = s.wind_speed;
-        if !(u > 0.0 && u.is_finite()) {
-            return Err(format!("wind speed {u} m/s must be positive"));
-        }
-        if let Some(f) = s.fetch {
-            if !(f > 0.0 && f.is_finite()) {
-                return Err(format!("fetch {f} m must be positive"));
-            }
-        }
-        if let Some(d) = s.depth {
-            if !(d > 0.0 && d.is_finite()) {
-                return Err(format!("depth {d} m must be positive"));
-            }
-        }
-        let jonswap = || Jonswap {
-            gamma: s.gamma,
-            ..Jonswap::new(u, s.fetch.unwrap_or(1e5))
-        };
-        Ok(match s.spectrum.to_ascii_lowercase().as_str() {
-            "pierson-moskowitz" | "pm" => Spectrum::PiersonMoskowitz { wind_speed: u },
-            "phillips" => Spectrum::Phillips { wind_speed: u, alpha: PHILLIPS_ALPHA },
-            "jonswap" | "tma" => match (s.depth, s.spectrum.eq_ignore_ascii_case("tma")) {
-                (Some(depth), _) => Spectrum::Tma { jonswap: jonswap(), depth },
-                (None, true) => return Err("the tma spectrum needs a depth".into()),
-                (None, false) => Spectrum::Jonswap(jonswap()),
-            },
-            "elfouhaily" => Spectrum::Elfouhaily(match s.fetch {
-                Some(f) => crate::Elfouhaily::with_fetch(u, f),
-                None => crate::Elfouhaily::fully_developed(u),
-            }),
-            other => {
-                return Err(format!(
-                    "unknown spectrum \"{other}\" (pierson-moskowitz, jonswap, tma, phillips, elfouhaily)"
-                ))
-            }
-        })
     }
 }

@@ -91,6 +91,24 @@ impl Spreading {
     }
 }
 
+impl Spreading {
+    /// The spreading function by name: `mitsuyasu`, `hasselmann`, `donelan-banner`, or `cos2s`
+    /// with exponent `s`.
+    pub fn from_name(name: &str, s: f64) -> Result<Spreading, String> {
+        Ok(match name.to_ascii_lowercase().as_str() {
+            "mitsuyasu" => Spreading::Mitsuyasu,
+            "hasselmann" => Spreading::Hasselmann,
+            "donelan-banner" | "donelan" => Spreading::DonelanBanner,
+            "cos2s" => Spreading::Cos2s { s },
+            other => {
+                return Err(format!(
+                    "unknown spreading \"{other}\" (mitsuyasu, hasselmann, donelan-banner, cos2s)"
+                ))
+            }
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,23 +139,5 @@ mod tests {
                 assert!(sp.d(r * wp, 0.0, wp, u) > sp.d(r * wp, 2.5, wp, u));
             }
         }
-    }
-}
-
-impl Spreading {
-    /// The spreading function by name: `mitsuyasu`, `hasselmann`, `donelan-banner`, or `cos2s`
-    /// with exponent `s`.
-    pub fn from_name(name: &str, s: f64) -> Result<Spreading, String> {
-        Ok(match name.to_ascii_lowercase().as_str() {
-            "mitsuyasu" => Spreading::Mitsuyasu,
-            "hasselmann" => Spreading::Hasselmann,
-            "donelan-banner" | "donelan" => Spreading::DonelanBanner,
-            "cos2s" => Spreading::Cos2s { s },
-            other => {
-                return Err(format!(
-                    "unknown spreading \"{other}\" (mitsuyasu, hasselmann, donelan-banner, cos2s)"
-                ))
-            }
-        })
     }
 }
