@@ -189,3 +189,21 @@ fn ocean_shape_with_automatic_roughness() {
     let e = error(r#"<shape type="ocean"><string name="spectrum" value="tma"/></shape>"#);
     assert!(e.contains("spectrum") && e.contains("depth"), "{e}");
 }
+
+#[test]
+fn absurd_sizes_are_errors() {
+    let tree = load_str(
+        r#"<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="30000"/><integer name="height" value="30000"/></film></sensor></scene>"#,
+        Path::new("big.xml"),
+        &[],
+    )
+    .unwrap();
+    let e = build_scene(&tree, &BuildOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("big.xml:1:") && e.contains("2^26"), "{e}");
+    let e = error(
+        r#"<shape type="ocean"><integer name="resolution" value="4096"/><integer name="tiles" value="4"/></shape>"#,
+    );
+    assert!(e.contains("tiles"), "{e}");
+}

@@ -67,6 +67,15 @@ pub(super) fn build_ocean(
     if !(1..=16).contains(&tiles) {
         return Err(obj.param_error("tiles", format!("{tiles} must lie in 1..=16")));
     }
+    if resolution * tiles > 4096 {
+        return Err(obj.param_error(
+            "tiles",
+            format!(
+                "resolution × tiles = {} exceeds 4096 vertices per side",
+                resolution * tiles
+            ),
+        ));
+    }
     let mut sea = DirectionalSpectrum::new(spectrum, spreading, direction.to_radians());
     if let Some(d) = depth {
         sea.depth = d;

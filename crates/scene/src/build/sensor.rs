@@ -55,6 +55,13 @@ fn build_film(ctx: &Ctx, obj: &Object) -> Result<FilmSpec, XmlError> {
     let cy = count(obj, "crop_offset_y", 0, i64::from(h) - 1)?;
     let cw = count(obj, "crop_width", i64::from(w - cx), i64::from(w - cx))?;
     let ch = count(obj, "crop_height", i64::from(h - cy), i64::from(h - cy))?;
+    // The film holds 32 bytes per pixel: keep it within a few GiB.
+    if u64::from(cw) * u64::from(ch) > 1 << 26 {
+        return Err(obj.param_error(
+            "width",
+            format!("a {cw}×{ch} image is larger than turbid renders (at most 2^26 pixels)"),
+        ));
+    }
     if cw == 0 || ch == 0 {
         return Err(obj.param_error(
             if cw == 0 { "crop_width" } else { "crop_height" },
