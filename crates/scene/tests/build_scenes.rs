@@ -207,3 +207,32 @@ fn absurd_sizes_are_errors() {
     );
     assert!(e.contains("tiles"), "{e}");
 }
+
+#[test]
+fn spectra_from_files_meshes_and_blackbody() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let text = scene(
+        r#"<shape type="ply"><string name="filename" value="meshes/cube_ascii.ply"/>
+<bsdf type="diffuse"><spectrum name="reflectance" filename="scenes/parts/deeper/flat.spd"/></bsdf></shape>
+<shape type="obj"><string name="filename" value="meshes/cube.obj"/>
+<emitter type="area"><spectrum name="radiance" type="blackbody"><float name="temperature" value="3000"/></spectrum></emitter></shape>"#,
+    );
+    let tree = load_str(&text, &dir.join("inline.xml"), &[]).unwrap();
+    let s = build_scene(&tree, &BuildOptions::default()).unwrap();
+    let Bsdf::Diffuse {
+        reflectance: Spectrum::Table(t),
+    } = &s.scene.bsdfs[0]
+    else {
+        panic!("{:?}", s.scene.bsdfs[0])
+    };
+    assert_eq!(t.eval(550.0), 0.5);
+    assert_eq!(
+        t.eval(800.0),
+        0.0,
+        "tabulated spectra are 0 outside their range"
+    );
+    assert!(
+        matches!(&s.scene.lights[0], Light::Area { radiance: Spectrum::Blackbody { temperature, .. }, .. } if *temperature == 3000.0)
+    );
+    assert_eq!(s.scene.shapes.len(), 2);
+}
