@@ -50,7 +50,7 @@ fn one_and_two_threads_give_identical_exrs() {
             "-o",
             out.to_str().unwrap(),
             "-D",
-            "res=48",
+            "res=160",
             "--spp",
             "8",
             "--threads",

@@ -255,11 +255,20 @@ impl Image {
         match ext.as_deref() {
             Some("exr") => {
                 let w = self.width as usize;
-                exr::prelude::write_rgb_file(path, w, self.height as usize, |x, y| {
-                    let p = self.pixels[y * w + x];
-                    (p[0], p[1], p[2])
-                })
-                .map_err(|e| io(e.to_string()))
+                // Sequential writing keeps the chunk order, hence the file's bytes, fixed: the
+                // parallel writer emits chunks in completion order.
+                use exr::prelude::{
+                    Image as ExrImage, SpecificChannels, Vec2 as ExrVec2, WritableImage,
+                };
+                let channels = SpecificChannels::rgb(|p: ExrVec2<usize>| {
+                    let v = self.pixels[p.y() * w + p.x()];
+                    (v[0], v[1], v[2])
+                });
+                ExrImage::from_channels((w, self.height as usize), channels)
+                    .write()
+                    .non_parallel()
+                    .to_file(path)
+                    .map_err(|e| io(e.to_string()))
             }
             Some("png") => {
                 let k = exposure.exp2();

@@ -20,6 +20,20 @@ struct Prim {
     is_triangle: bool,
 }
 
+/// What a leaf test needs of a primitive, in one record so that a test touches one place in
+/// memory: the triangle's vertices (unused for analytic shapes), its shape and its index.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct LeafPrim {
+    v: [Vec3; 3],
+    shape: u32,
+    /// Triangle index within a mesh, or [`ANALYTIC`].
+    index: u32,
+}
+
+/// [`LeafPrim::index`] of spheres and disks.
+const ANALYTIC: u32 = u32::MAX;
+
 /// The closest hit of a ray.
 #[derive(Clone, Copy, Debug)]
 pub struct Hit {
@@ -103,8 +117,7 @@ pub struct Scene {
     /// Bounding sphere of the scene (for lights at infinity).
     pub sphere: SceneSphere,
     bvh: Bvh,
-    prims: Vec<Prim>,
-    tris: Vec<[Vec3; 3]>,
+    leaf: Vec<LeafPrim>,
     light_distribution: Distribution1D,
 }
 
@@ -153,12 +166,23 @@ impl Scene {
             }
         }
         let bvh = Bvh::build(&bounds);
-        let prims: Vec<Prim> = bvh.prim_order.iter().map(|&i| all[i as usize]).collect();
-        let tris = prims
+        let leaf = bvh
+            .prim_order
             .iter()
-            .map(|p| match &shapes[p.shape as usize].geometry {
-                Geometry::Mesh(m) => m.triangle(p.index as usize),
-                _ => [Vec3::ZERO; 3],
+            .map(|&i| {
+                let p = all[i as usize];
+                match &shapes[p.shape as usize].geometry {
+                    Geometry::Mesh(m) if p.is_triangle => LeafPrim {
+                        v: m.triangle(p.index as usize),
+                        shape: p.shape,
+                        index: p.index,
+                    },
+                    _ => LeafPrim {
+                        v: [Vec3::ZERO; 3],
+                        shape: p.shape,
+                        index: ANALYTIC,
+                    },
+                }
             })
             .collect();
         let scene_bounds = bvh.bounds();
@@ -200,46 +224,42 @@ impl Scene {
             bounds: scene_bounds,
             sphere,
             bvh,
-            prims,
-            tris,
+            leaf,
             light_distribution,
         })
     }
 
     /// Number of primitives (triangles and analytic shapes).
     pub fn primitive_count(&self) -> usize {
-        self.prims.len()
+        self.leaf.len()
     }
 
     /// Closest hit along `ray` within (0, ray.t_max).
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let wr = WatertightRay::new(ray.o, ray.d);
-        let mut best: Option<Hit> = None;
-        self.bvh.traverse(ray.o, ray.d, ray.t_max, |slot, t_max| {
-            let prim = self.prims[slot as usize];
-            if prim.is_triangle {
-                let [a, b, c] = self.tris[slot as usize];
-                if let Some(h) = intersect_triangle(&wr, a, b, c, *t_max) {
+        let mut best: Option<(u32, [f32; 3])> = None;
+        let t = self.bvh.traverse(ray.o, ray.d, ray.t_max, |slot, t_max| {
+            let p = &self.leaf[slot as usize];
+            if p.index != ANALYTIC {
+                if let Some(h) = intersect_triangle(&wr, p.v[0], p.v[1], p.v[2], *t_max) {
                     *t_max = h.t;
-                    best = Some(Hit {
-                        t: h.t,
-                        shape: prim.shape,
-                        prim: prim.index,
-                        b: h.b,
-                    });
+                    best = Some((slot, h.b));
                 }
-            } else if let Some(t) = self.intersect_analytic(prim.shape, ray.o, ray.d, *t_max) {
+            } else if let Some(t) = self.intersect_analytic(p.shape, ray.o, ray.d, *t_max) {
                 *t_max = t;
-                best = Some(Hit {
-                    t,
-                    shape: prim.shape,
-                    prim: 0,
-                    b: [0.0; 3],
-                });
+                best = Some((slot, [0.0; 3]));
             }
         });
-        best
+        best.map(|(slot, b)| {
+            let p = &self.leaf[slot as usize];
+            Hit {
+                t,
+                shape: p.shape,
+                prim: if p.index == ANALYTIC { 0 } else { p.index },
+                b,
+            }
+        })
     }
 
     /// True when something blocks `ray` within (0, ray.t_max).
@@ -247,12 +267,11 @@ impl Scene {
     pub fn occluded(&self, ray: &Ray) -> bool {
         let wr = WatertightRay::new(ray.o, ray.d);
         self.bvh.any_hit(ray.o, ray.d, ray.t_max, |slot, t_max| {
-            let prim = self.prims[slot as usize];
-            if prim.is_triangle {
-                let [a, b, c] = self.tris[slot as usize];
-                intersect_triangle(&wr, a, b, c, t_max).is_some()
+            let p = &self.leaf[slot as usize];
+            if p.index != ANALYTIC {
+                intersect_triangle(&wr, p.v[0], p.v[1], p.v[2], t_max).is_some()
             } else {
-                self.intersect_analytic(prim.shape, ray.o, ray.d, t_max)
+                self.intersect_analytic(p.shape, ray.o, ray.d, t_max)
                     .is_some()
             }
         })
