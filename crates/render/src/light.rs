@@ -3,8 +3,10 @@
 use crate::geometry::{Frame, SurfacePoint, Transform};
 use crate::sampling::{uniform_sphere, Distribution2D, UNIFORM_SPHERE_PDF};
 use crate::shape::Shape;
-use crate::spectrum::rgb2spec::{sigmoid_polynomial, RgbToSpectrumTable};
-use crate::spectrum::{cie, color, SampledSpectrum, SampledWavelengths, Spectrum};
+use crate::spectrum::rgb2spec::sigmoid_polynomial;
+use crate::spectrum::{
+    cie, color, unbounded_coeffs, SampledSpectrum, SampledWavelengths, Spectrum,
+};
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
@@ -83,16 +85,9 @@ impl Envmap {
         scale: f32,
         to_world: Transform,
     ) -> Self {
-        let table = RgbToSpectrumTable::srgb();
         let texels: Vec<([f32; 3], f32)> = rgb
             .iter()
-            .map(|&c| {
-                let c = c.map(|v| if v.is_finite() { v.max(0.0) } else { 0.0 });
-                let m = c[0].max(c[1]).max(c[2]);
-                let s = 2.0 * m;
-                let n = if s > 0.0 { c.map(|v| v / s) } else { [0.0; 3] };
-                (table.coefficients(n), s)
-            })
+            .map(|&c| unbounded_coeffs(c.map(|v| if v.is_finite() { v.max(0.0) } else { 0.0 })))
             .collect();
         let lum: Vec<f32> = rgb.iter().map(|&c| color::luminance(c).max(0.0)).collect();
         let mut mean = 0.0f64;

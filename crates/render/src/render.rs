@@ -7,7 +7,7 @@ use crate::integrator::Integrator;
 use crate::sampler::{IndependentSampler, Sampler, SamplerKind, ZSobolSampler};
 use crate::scene::Scene;
 use crate::spectrum::{color, SampledWavelengths};
-use glam::{UVec2, Vec2};
+use glam::UVec2;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -144,9 +144,4 @@ pub fn render(
             invalid_samples: invalid.load(Ordering::Relaxed),
         },
     )
-}
-
-/// A position on the film for tests: the centre of pixel `p`.
-pub fn pixel_centre(p: UVec2) -> Vec2 {
-    p.as_vec2() + Vec2::splat(0.5)
 }

@@ -1,6 +1,9 @@
 //! Analytic checks of the integrators: white furnaces, a point light over a plane, a spherical
 //! area light over a plane, path vs direct agreement, and thread-count determinism.
 
+mod common;
+use common::{assert_close, estimate};
+
 use glam::{Mat4, UVec2, Vec3};
 use turbid_render::bsdf::Bsdf;
 use turbid_render::camera::{FovAxis, PerspectiveCamera};
@@ -40,30 +43,6 @@ fn plane(half: f32, bsdf: u32) -> Shape {
         bsdf,
         light: None,
     }
-}
-
-/// Mean radiance at the hero wavelength along `ray` over `n` samples, with its standard error.
-fn estimate(scene: &Scene, integrator: &Integrator, ray: Ray, n: u32) -> (f64, f64) {
-    let mut sampler = Sampler::new(SamplerKind::Independent(IndependentSampler::new(7)));
-    let (mut s, mut s2) = (0f64, 0f64);
-    for i in 0..n {
-        sampler.start_pixel_sample(UVec2::new(3, 5), i);
-        let mut wl = SampledWavelengths::sample_visible(sampler.next_1d());
-        let l = f64::from(integrator.li(scene, ray, &mut wl, &mut sampler)[0]);
-        s += l;
-        s2 += l * l;
-    }
-    let mean = s / f64::from(n);
-    let var = (s2 / f64::from(n) - mean * mean).max(0.0);
-    (mean, (var / f64::from(n)).sqrt())
-}
-
-fn assert_close(what: &str, (mean, err): (f64, f64), expected: f64) {
-    let tol = 4.0 * err + 1e-4 * expected.abs();
-    assert!(
-        (mean - expected).abs() <= tol,
-        "{what}: {mean} ± {err}, expected {expected}"
-    );
 }
 
 fn integrators() -> Vec<(&'static str, Integrator)> {
@@ -113,14 +92,14 @@ fn white_furnace_constant_environment() {
             for (name, integ) in integrators() {
                 assert_close(
                     &format!("{name} ρ={rho}"),
-                    estimate(&scene, &integ, ray, 40_000),
+                    estimate(&scene, &integ, ray, 40_000, 7),
                     2.0 * f64::from(rho),
                 );
             }
             let miss = Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::X);
             assert_close(
                 "miss",
-                estimate(&scene, &Integrator::path_default(), miss, 10),
+                estimate(&scene, &Integrator::path_default(), miss, 10, 7),
                 2.0,
             );
         }
@@ -219,7 +198,7 @@ fn point_light_over_plane_is_exact() {
                 },
             ),
         ] {
-            let (m, e) = estimate(&scene, &integ, ray, 200);
+            let (m, e) = estimate(&scene, &integ, ray, 200, 7);
             assert!(
                 e < 1e-6 && (m - f64::from(expected)).abs() < 1e-5 * f64::from(expected),
                 "{name} at x={x}: {m} vs {expected}"
@@ -249,13 +228,13 @@ fn spherical_area_light_over_plane() {
     let ray = Ray::new(o, (Vec3::ZERO - o).normalize());
     let expected = f64::from(rho * radiance * (r / d) * (r / d));
     for (name, integ) in integrators() {
-        assert_close(name, estimate(&scene, &integ, ray, 100_000), expected);
+        assert_close(name, estimate(&scene, &integ, ray, 100_000, 7), expected);
     }
     // Seen directly, the light shows its radiance.
     let up = Ray::new(Vec3::new(0.0, 0.0, 1.0), Vec3::Z);
     assert_close(
         "emitter",
-        estimate(&scene, &Integrator::path_default(), up, 10),
+        estimate(&scene, &Integrator::path_default(), up, 10, 7),
         f64::from(radiance),
     );
 }

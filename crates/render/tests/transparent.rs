@@ -2,6 +2,9 @@
 //! environment's radiance, a camera inside water sees n² times the sky (the (nᵢ/nₜ)² radiance
 //! scaling), `whitted` and `path` agree on glass and metal, and a prism disperses white light.
 
+mod common;
+use common::{assert_close, estimate};
+
 use glam::{Mat4, UVec2, Vec3};
 use turbid_render::bsdf::{Bsdf, Conductor, Dielectric};
 use turbid_render::geometry::{Ray, Sphere, Transform, TriangleMesh};
@@ -32,31 +35,6 @@ fn sphere(center: Vec3, radius: f32, bsdf: u32) -> Shape {
         bsdf,
         light: None,
     }
-}
-
-/// Mean and standard error of the hero-wavelength radiance along `ray`.
-fn estimate(scene: &Scene, integrator: &Integrator, ray: Ray, n: u32, seed: u64) -> (f64, f64) {
-    let mut sampler = Sampler::new(SamplerKind::Independent(IndependentSampler::new(seed)));
-    let (mut s, mut s2) = (0f64, 0f64);
-    for i in 0..n {
-        sampler.start_pixel_sample(UVec2::new(1, 2), i);
-        let mut wl = SampledWavelengths::sample_visible(sampler.next_1d());
-        let l = f64::from(integrator.li(scene, ray, &mut wl, &mut sampler)[0]);
-        s += l;
-        s2 += l * l;
-    }
-    let mean = s / f64::from(n);
-    (
-        mean,
-        ((s2 / f64::from(n) - mean * mean).max(0.0) / f64::from(n)).sqrt(),
-    )
-}
-
-fn assert_close(what: &str, (m, e): (f64, f64), expected: f64) {
-    assert!(
-        (m - expected).abs() <= 4.0 * e + 1e-4 * expected,
-        "{what}: {m} ± {e}, expected {expected}"
-    );
 }
 
 #[test]

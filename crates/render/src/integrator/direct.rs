@@ -1,7 +1,7 @@
 //! Direct illumination (Mitsuba 3's `direct`): emitter and BSDF samples combined with the power
 //! heuristic, each strategy weighted by its share of the samples.
 
-use super::emitted;
+use super::{emitted, Mis};
 use crate::bsdf::TransportMode;
 use crate::geometry::Ray;
 use crate::sampler::Sampler;
@@ -65,55 +65,12 @@ pub(super) fn li(
         let hit = scene.intersect(&next);
         let nsi = hit.map(|h| scene.interaction(&next, &h));
         // MIS against light sampling: the emitter pdf is scaled by its share of the samples.
-        let le = if bs.delta {
-            emitted(scene, &next, nsi.as_ref(), wl, si.sp.p, None)
-        } else {
-            emitted_weighted(
-                scene,
-                &next,
-                nsi.as_ref(),
-                wl,
-                si.sp.p,
-                bs.pdf * frac_bsdf,
-                frac_light,
-            )
-        };
+        let mis = (!bs.delta).then_some(Mis {
+            bsdf_pdf: bs.pdf * frac_bsdf,
+            light_fraction: frac_light,
+        });
+        let le = emitted(scene, &next, nsi.as_ref(), wl, si.sp.p, mis);
         l += bs.weight * le / bsdf_samples as f32;
-    }
-    l
-}
-
-/// Emitted radiance with the direct integrator's MIS weight w = h(p_bsdf·f_b, p_light·f_l).
-fn emitted_weighted(
-    scene: &Scene,
-    ray: &Ray,
-    hit: Option<&crate::scene::SurfaceInteraction>,
-    wl: &SampledWavelengths,
-    prev_p: glam::Vec3,
-    bsdf_pdf_weighted: f32,
-    frac_light: f32,
-) -> SampledSpectrum {
-    let mut l = SampledSpectrum::zero();
-    match hit {
-        Some(si) => {
-            if let Some(li) = scene.shapes[si.shape as usize].light {
-                let le = scene.lights[li as usize].eval_area(si.sp.n, -ray.d, wl);
-                if !le.is_black() {
-                    let pl = scene.light_pdf(li, prev_p, ray.d, si.sp.p, si.sp.n) * frac_light;
-                    l += le * power_heuristic(bsdf_pdf_weighted, pl);
-                }
-            }
-        }
-        None => {
-            for &li in &scene.infinite_lights {
-                let le = scene.lights[li as usize].eval_infinite(ray.d, wl);
-                if !le.is_black() {
-                    let pl = scene.light_pdf(li, prev_p, ray.d, glam::Vec3::ZERO, glam::Vec3::ZERO)
-                        * frac_light;
-                    l += le * power_heuristic(bsdf_pdf_weighted, pl);
-                }
-            }
-        }
     }
     l
 }

@@ -96,9 +96,18 @@ impl Integrator {
     }
 }
 
-/// Radiance that light `light` emits towards a ray that hit its shape or left the scene,
-/// weighted by MIS against light sampling from `prev_p`; `prev_bsdf_pdf` is the density with
-/// which the ray's direction was sampled (None: a camera ray or a delta lobe, no MIS).
+/// How a BSDF-sampled ray that reaches a light is weighted against light sampling: the power
+/// heuristic of `bsdf_pdf` against the light-sampling density times `light_fraction` (the share
+/// of light samples, 1 for `path`; Veach 1997, eq. 9.13 with sample counts).
+#[derive(Clone, Copy, Debug)]
+struct Mis {
+    bsdf_pdf: f32,
+    light_fraction: f32,
+}
+
+/// Radiance the lights emit towards a ray that hit an emitting shape or left the scene,
+/// weighted by MIS against light sampling from `prev_p`; `mis` is None for camera rays and
+/// delta lobes (no MIS).
 #[inline]
 fn emitted(
     scene: &Scene,
@@ -106,40 +115,32 @@ fn emitted(
     hit: Option<&crate::scene::SurfaceInteraction>,
     wl: &SampledWavelengths,
     prev_p: glam::Vec3,
-    prev_bsdf_pdf: Option<f32>,
+    mis: Option<Mis>,
 ) -> SampledSpectrum {
     use crate::sampling::power_heuristic;
+    let weight = |li: u32, p: glam::Vec3, n: glam::Vec3| match mis {
+        None => 1.0,
+        Some(m) => power_heuristic(
+            m.bsdf_pdf,
+            scene.light_pdf(li, prev_p, ray.d, p, n) * m.light_fraction,
+        ),
+    };
     let mut l = SampledSpectrum::zero();
     match hit {
         Some(si) => {
             if let Some(li) = scene.shapes[si.shape as usize].light {
                 let le = scene.lights[li as usize].eval_area(si.sp.n, -ray.d, wl);
                 if !le.is_black() {
-                    let w = match prev_bsdf_pdf {
-                        None => 1.0,
-                        Some(pdf) => power_heuristic(
-                            pdf,
-                            scene.light_pdf(li, prev_p, ray.d, si.sp.p, si.sp.n),
-                        ),
-                    };
-                    l += le * w;
+                    l += le * weight(li, si.sp.p, si.sp.n);
                 }
             }
         }
         None => {
             for &li in &scene.infinite_lights {
                 let le = scene.lights[li as usize].eval_infinite(ray.d, wl);
-                if le.is_black() {
-                    continue;
+                if !le.is_black() {
+                    l += le * weight(li, glam::Vec3::ZERO, glam::Vec3::ZERO);
                 }
-                let w = match prev_bsdf_pdf {
-                    None => 1.0,
-                    Some(pdf) => power_heuristic(
-                        pdf,
-                        scene.light_pdf(li, prev_p, ray.d, glam::Vec3::ZERO, glam::Vec3::ZERO),
-                    ),
-                };
-                l += le * w;
             }
         }
     }

@@ -1,7 +1,7 @@
 //! Mitsuba 3's `path` integrator: the same loop, depth rule and Russian roulette, so that images
 //! agree where paths are truncated.
 
-use super::emitted;
+use super::{emitted, Mis};
 use crate::bsdf::TransportMode;
 use crate::geometry::Ray;
 use crate::sampler::Sampler;
@@ -23,12 +23,12 @@ pub(super) fn li(
     let mut eta = 1.0f32;
     let mut depth = 0u32;
     let mut prev_p = ray.o;
-    let mut prev_pdf: Option<f32> = None;
+    let mut prev_mis: Option<Mis> = None;
     loop {
         let hit = scene.intersect(&ray);
         let si = hit.map(|h| scene.interaction(&ray, &h));
         if !(hide_emitters && depth == 0) {
-            l += throughput * emitted(scene, &ray, si.as_ref(), wl, prev_p, prev_pdf);
+            l += throughput * emitted(scene, &ray, si.as_ref(), wl, prev_p, prev_mis);
         }
         let Some(si) = si else { break };
         // Mitsuba: a path of max_depth segments ends at its max_depth-th vertex.
@@ -70,7 +70,14 @@ pub(super) fn li(
         throughput *= bs.weight;
         eta *= bs.eta;
         prev_p = si.sp.p;
-        prev_pdf = if bs.delta { None } else { Some(bs.pdf) };
+        prev_mis = if bs.delta {
+            None
+        } else {
+            Some(Mis {
+                bsdf_pdf: bs.pdf,
+                light_fraction: 1.0,
+            })
+        };
         ray = si.spawn_ray(si.frame.to_world(bs.wi));
         depth += 1;
 

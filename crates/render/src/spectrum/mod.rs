@@ -16,4 +16,4 @@ pub use sampled::{
     sample_visible_wavelength, sample_visible_wavelength_with_pdf, visible_wavelengths_pdf,
     SampledSpectrum, SampledWavelengths, N_WAVELENGTHS,
 };
-pub use spectra::{blackbody, PiecewiseLinear, Spectrum, SpectrumError};
+pub use spectra::{blackbody, unbounded_coeffs, PiecewiseLinear, Spectrum, SpectrumError};

@@ -140,8 +140,9 @@ fn check_rgb(rgb: [f32; 3]) -> Result<(), SpectrumError> {
 }
 
 /// Splits an unbounded colour into a scale and a colour with maximum ½, as Mitsuba 3 does, so
-/// that the fit stays away from the saturated edges of the table.
-fn unbounded_coeffs(rgb: [f32; 3]) -> ([f32; 3], f32) {
+/// that the fit stays away from the saturated edges of the table; returns the coefficients of
+/// the normalised colour and the scale.
+pub fn unbounded_coeffs(rgb: [f32; 3]) -> ([f32; 3], f32) {
     let m = rgb[0].max(rgb[1]).max(rgb[2]);
     let scale = 2.0 * m;
     let c = if scale > 0.0 {

@@ -32,6 +32,25 @@ fn checked(obj: &Object, name: &str, v: f64, usage: SpectrumUse) -> Result<f32, 
     Ok(v as f32)
 }
 
+/// An RGB value upsampled for its use (Mitsuba's `srgb` spectrum, or `srgb` × D65 on emitters).
+fn rgb_spectrum(
+    obj: &Object,
+    name: &str,
+    c: [f64; 3],
+    usage: SpectrumUse,
+) -> Result<Spectrum, XmlError> {
+    let mut rgb = [0f32; 3];
+    for k in 0..3 {
+        rgb[k] = checked(obj, name, c[k], usage)?;
+    }
+    let r = match usage {
+        SpectrumUse::Albedo => Spectrum::rgb_albedo(rgb),
+        SpectrumUse::Unbounded => Spectrum::rgb_unbounded(rgb),
+        SpectrumUse::Illuminant => Spectrum::rgb_illuminant(rgb),
+    };
+    r.map_err(|e| obj.param_error(name, e.to_string()))
+}
+
 /// Reads an `.spd` file: lines of `wavelength value` (nm), `#` comments.
 pub fn read_spd(path: &Path) -> Result<PiecewiseLinear, String> {
     let text = std::fs::read_to_string(path)
@@ -120,18 +139,7 @@ pub(crate) fn spectrum(
                 Spectrum::Constant(v)
             }
         }
-        Value::Rgb(c) => {
-            let mut rgb = [0f32; 3];
-            for k in 0..3 {
-                rgb[k] = checked(obj, name, c[k], usage)?;
-            }
-            let r = match usage {
-                SpectrumUse::Albedo => Spectrum::rgb_albedo(rgb),
-                SpectrumUse::Unbounded => Spectrum::rgb_unbounded(rgb),
-                SpectrumUse::Illuminant => Spectrum::rgb_illuminant(rgb),
-            };
-            r.map_err(|e| obj.param_error(name, e.to_string()))?
-        }
+        Value::Rgb(c) => rgb_spectrum(obj, name, *c, usage)?,
         Value::Spectrum(SpectrumValue::Uniform(v)) => {
             Spectrum::Constant(checked(obj, name, *v, usage)?)
         }
@@ -233,16 +241,7 @@ fn spectrum_plugin(o: &Object, usage: SpectrumUse) -> Result<Spectrum, XmlError>
                 Some(Value::Rgb(c)) => *c,
                 _ => return Err(o.param_error("color", "srgb needs <rgb name=\"color\">")),
             };
-            let mut rgb = [0f32; 3];
-            for k in 0..3 {
-                rgb[k] = checked(o, "color", c[k], usage)?;
-            }
-            let r = match usage {
-                SpectrumUse::Albedo => Spectrum::rgb_albedo(rgb),
-                SpectrumUse::Unbounded => Spectrum::rgb_unbounded(rgb),
-                SpectrumUse::Illuminant => Spectrum::rgb_illuminant(rgb),
-            };
-            r.map_err(|e| o.param_error("color", e.to_string()))?
+            rgb_spectrum(o, "color", c, usage)?
         }
         other => return Err(o.error(format!("unknown spectrum plugin \"{other}\""))),
     };
