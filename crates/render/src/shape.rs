@@ -16,6 +16,17 @@ pub enum Geometry {
     Cylinder(Cylinder),
 }
 
+/// A point sampled on a shape as seen from a reference point ([`Shape::sample_from`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ShapeSample {
+    /// The point (world space).
+    pub p: Vec3,
+    /// The geometric normal there.
+    pub n: Vec3,
+    /// Solid-angle density of the direction from the reference point (sr⁻¹).
+    pub pdf: f32,
+}
+
 /// A shape of the scene.
 #[derive(Clone, Debug)]
 pub struct Shape {
@@ -109,19 +120,36 @@ impl Shape {
     }
 
     /// Samples a point as seen from `r`: by solid angle for spheres, by area otherwise.
-    /// Returns the point and the solid-angle density of the direction towards it.
-    pub fn sample_from(&self, r: Vec3, u: Vec2) -> Option<(SurfacePoint, f32)> {
-        if let Geometry::Sphere(s) = &self.geometry {
-            return s.sample_solid_angle(r, u);
-        }
-        let sp = self.sample_area(u);
-        let w = sp.p - r;
+    /// Returns the point, its geometric normal, and the solid-angle density of the direction
+    /// towards it.
+    #[inline]
+    pub fn sample_from(&self, r: Vec3, u: Vec2) -> Option<ShapeSample> {
+        let (p, n) = match &self.geometry {
+            Geometry::Sphere(s) => {
+                let (sp, pdf) = s.sample_solid_angle(r, u)?;
+                return Some(ShapeSample {
+                    p: sp.p,
+                    n: sp.n,
+                    pdf,
+                });
+            }
+            Geometry::Mesh(m) => m.sample_position(u),
+            _ => {
+                let sp = self.sample_area(u);
+                (sp.p, sp.n)
+            }
+        };
+        let w = p - r;
         let dist2 = w.length_squared();
-        let cos = sp.n.dot(w).abs() / dist2.sqrt();
+        let cos = n.dot(w).abs() / dist2.sqrt();
         if dist2 == 0.0 || cos == 0.0 {
             return None;
         }
-        Some((sp, dist2 / (cos * self.area())))
+        Some(ShapeSample {
+            p,
+            n,
+            pdf: dist2 / (cos * self.area()),
+        })
     }
 
     /// Solid-angle density of [`Self::sample_from`] for the direction `wi` (unit) from `r`

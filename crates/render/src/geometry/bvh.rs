@@ -761,32 +761,52 @@ fn traverse_with<const S: usize, F: FnMut(u32, &mut f32)>(
         let node = &nodes[idx as usize];
         let (tmin, mut mask) = r.hit(node, t_max);
         let tmin = tmin.to_array();
-        // Push the children entered, sorted so that the nearest ends on top.
+        // The nearest child entered is visited next without a trip through the stack (a single
+        // child is the common case); the others are pushed so that the nearest ends on top,
+        // and among equal distances the later slot.
+        let mut next = None;
         let base = sp;
-        while mask != 0 {
+        if mask != 0 {
             let i = mask.trailing_zeros() as usize;
             mask &= mask - 1;
-            let e = (node.child[i], tmin[i]);
-            let mut j = sp;
-            // SAFETY: slots below `sp` were written.
-            while j > base && unsafe { stack[j - 1].assume_init() }.1 < e.1 {
-                stack[j] = stack[j - 1];
-                j -= 1;
+            let mut best = (node.child[i], tmin[i]);
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let mut e = (node.child[i], tmin[i]);
+                if !(best.1 < e.1) {
+                    std::mem::swap(&mut best, &mut e);
+                }
+                // `e` is the farther of the two: insert it into this node's pushed entries.
+                let mut j = sp;
+                // SAFETY: slots below `sp` were written.
+                while j > base && unsafe { stack[j - 1].assume_init() }.1 < e.1 {
+                    stack[j] = stack[j - 1];
+                    j -= 1;
+                }
+                stack[j] = MaybeUninit::new(e);
+                sp += 1;
             }
-            stack[j] = MaybeUninit::new(e);
-            sp += 1;
+            next = Some(best.0);
         }
-        // Pop, skipping entries that the closer hits found since have made irrelevant.
+        // Leaves are intersected at once; then pop, skipping entries that the closer hits
+        // found since have made irrelevant.
         loop {
-            if sp == 0 {
-                return t_max;
-            }
-            sp -= 1;
-            // SAFETY: slots below the old `sp` were written.
-            let (c, t) = unsafe { stack[sp].assume_init() };
-            if !(t < t_max) {
-                continue;
-            }
+            let c = match next.take() {
+                Some(c) => c,
+                None => {
+                    if sp == 0 {
+                        return t_max;
+                    }
+                    sp -= 1;
+                    // SAFETY: slots below the old `sp` were written.
+                    let (c, t) = unsafe { stack[sp].assume_init() };
+                    if !(t < t_max) {
+                        continue;
+                    }
+                    c
+                }
+            };
             if c & LEAF != 0 {
                 leaf(c, &mut t_max);
             } else {

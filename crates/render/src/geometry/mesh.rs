@@ -192,6 +192,23 @@ impl TriangleMesh {
         }
     }
 
+    /// Position and geometric normal (flipped with `flip_normals`) of a point uniformly
+    /// distributed over the mesh's area: [`Self::sample_area`] without the shading data, which
+    /// light sampling does not need. [`Self::prepare_sampling`] must have been called.
+    #[inline]
+    pub fn sample_position(&self, u: Vec2) -> (Vec3, Vec3) {
+        let dist = self
+            .area_distribution
+            .as_ref()
+            .expect("prepare_sampling before sampling a mesh");
+        let (i, _, u_rest) = dist.sample_discrete_remapped(u.x);
+        let b = uniform_triangle(Vec2::new(u_rest, u.y));
+        let [pa, pb, pc] = self.triangle(i);
+        let n = (pb - pa).cross(pc - pa).normalize_or(Vec3::Z);
+        let p = b[0] * pa + b[1] * pb + b[2] * pc;
+        (p, if self.flip_normals { -n } else { n })
+    }
+
     /// A point uniformly distributed over the mesh's area (pdf 1/area): a triangle chosen in
     /// proportion to its area, then a uniform point on it (the lecture, slide 5).
     /// [`Self::prepare_sampling`] must have been called.

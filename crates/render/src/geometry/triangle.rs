@@ -15,6 +15,10 @@ pub struct WatertightRay {
     sx: f32,
     sy: f32,
     sz: f32,
+    /// The origin's permuted coordinates and the shear, splatted for [`intersect_triangle4`]
+    /// once per ray rather than once per block of four triangles.
+    o4: [Vec4; 3],
+    s4: [Vec4; 3],
 }
 
 impl WatertightRay {
@@ -39,14 +43,17 @@ impl WatertightRay {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / d[kz];
+        let (sx, sy) = (-d[kx] * sz, -d[ky] * sz);
         Self {
             o,
             kx,
             ky,
             kz,
-            sx: -d[kx] * sz,
-            sy: -d[ky] * sz,
+            sx,
+            sy,
             sz,
+            o4: [Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz])],
+            s4: [Vec4::splat(sx), Vec4::splat(sy), Vec4::splat(sz)],
         }
     }
 }
@@ -198,17 +205,24 @@ impl TriangleHit4 {
 /// through the scalar test.
 #[inline(always)]
 pub fn intersect_triangle4(r: &WatertightRay, tri: &Triangle4, t_max: f32) -> TriangleHit4 {
-    let (o_x, o_y, o_z) = (
-        Vec4::splat(r.o[r.kx]),
-        Vec4::splat(r.o[r.ky]),
-        Vec4::splat(r.o[r.kz]),
-    );
-    let (sx, sy, sz) = (Vec4::splat(r.sx), Vec4::splat(r.sy), Vec4::splat(r.sz));
-    let p = &tri.p;
+    let [o_x, o_y, o_z] = r.o4;
+    let [sx, sy, sz] = r.s4;
+    let (kx, ky, kz) = (r.kx, r.ky, r.kz);
+    debug_assert!(kx < 3 && ky < 3 && kz < 3);
     // Vertex `v` relative to the origin, sheared: (x, y) in the ray's plane, and z.
     let shear = |v: usize| {
-        let z = p[v][r.kz] - o_z;
-        (p[v][r.kx] - o_x + sx * z, p[v][r.ky] - o_y + sy * z, z)
+        let p = &tri.p[v];
+        // SAFETY: `WatertightRay::new` makes kx, ky, kz a permutation of 0, 1, 2; unchecked
+        // indexing drops nine bounds checks per block from the hottest loop of the renderer.
+        let (px, py, pz) = unsafe {
+            (
+                *p.get_unchecked(kx),
+                *p.get_unchecked(ky),
+                *p.get_unchecked(kz),
+            )
+        };
+        let z = pz - o_z;
+        (px - o_x + sx * z, py - o_y + sy * z, z)
     };
     let (ax, ay, a_z) = shear(0);
     let (bx, by, b_z) = shear(1);
@@ -220,14 +234,16 @@ pub fn intersect_triangle4(r: &WatertightRay, tri: &Triangle4, t_max: f32) -> Tr
     if (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).any() {
         return intersect_triangle4_scalar(r, tri, t_max);
     }
-    let neg = u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero);
-    let pos = u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero);
+    // No edge function is 0 here, so "some negative and some positive" is min < 0 < max.
+    let mixed = u.min(v).min(w).cmplt(zero) & u.max(v).max(w).cmpgt(zero);
     let det = u + v + w;
     let t_scaled = u * (sz * a_z) + v * (sz * b_z) + w * (sz * c_z);
-    let limit = Vec4::splat(t_max) * det;
-    let front = det.cmpgt(zero) & t_scaled.cmpgt(zero) & t_scaled.cmple(limit);
-    let back = det.cmplt(zero) & t_scaled.cmplt(zero) & t_scaled.cmpge(limit);
-    let mut mask = (!(neg & pos) & (front | back)).bitmask();
+    // The scalar test's two cases (det > 0: 0 < t_scaled ≤ t_max·det; det < 0: the mirror
+    // image) in one, by moving det's sign onto t_scaled (negation is exact).
+    let sign = Vec4::select(det.cmplt(zero), Vec4::NEG_ONE, Vec4::ONE);
+    let (t_signed, det_abs) = (t_scaled * sign, det.abs());
+    let in_range = t_signed.cmpgt(zero) & t_signed.cmple(Vec4::splat(t_max) * det_abs);
+    let mut mask = (!mixed & in_range).bitmask();
     if mask == 0 {
         return TriangleHit4 {
             mask,

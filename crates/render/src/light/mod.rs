@@ -9,9 +9,9 @@ pub use sunsky::{
     SUN_APERTURE_DEG,
 };
 
-use crate::geometry::{Frame, SurfacePoint, Transform};
+use crate::geometry::{Frame, Transform};
 use crate::sampling::{uniform_sphere, Distribution2D, UNIFORM_SPHERE_PDF};
-use crate::shape::Shape;
+use crate::shape::{Shape, ShapeSample};
 use crate::spectrum::rgb2spec::sigmoid_polynomial;
 use crate::spectrum::{
     cie, color, unbounded_coeffs, SampledSpectrum, SampledWavelengths, Spectrum,
@@ -345,14 +345,14 @@ impl Light {
     ) -> Option<LightSample> {
         match self {
             Light::Area { shape, radiance } => {
-                let (sp, pdf): (SurfacePoint, f32) = shapes[*shape as usize].sample_from(r, u)?;
-                let w = sp.p - r;
+                let ShapeSample { p, n, pdf } = shapes[*shape as usize].sample_from(r, u)?;
+                let w = p - r;
                 let dist = w.length();
                 if dist == 0.0 || !(pdf > 0.0) || !pdf.is_finite() {
                     return None;
                 }
                 let wi = w / dist;
-                if sp.n.dot(-wi) <= 0.0 {
+                if n.dot(-wi) <= 0.0 {
                     return None;
                 }
                 Some(LightSample {
