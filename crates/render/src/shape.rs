@@ -25,6 +25,8 @@ pub struct ShapeSample {
     pub n: Vec3,
     /// Solid-angle density of the direction from the reference point (sr⁻¹).
     pub pdf: f32,
+    /// Distance from the reference point.
+    pub dist: f32,
 }
 
 /// A shape of the scene.
@@ -131,6 +133,7 @@ impl Shape {
                     p: sp.p,
                     n: sp.n,
                     pdf,
+                    dist: (sp.p - r).length(),
                 });
             }
             Geometry::Mesh(m) => m.sample_position(u),
@@ -141,7 +144,8 @@ impl Shape {
         };
         let w = p - r;
         let dist2 = w.length_squared();
-        let cos = n.dot(w).abs() / dist2.sqrt();
+        let dist = dist2.sqrt();
+        let cos = n.dot(w).abs() / dist;
         if dist2 == 0.0 || cos == 0.0 {
             return None;
         }
@@ -149,6 +153,7 @@ impl Shape {
             p,
             n,
             pdf: dist2 / (cos * self.area()),
+            dist,
         })
     }
 

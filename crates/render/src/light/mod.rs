@@ -345,9 +345,8 @@ impl Light {
     ) -> Option<LightSample> {
         match self {
             Light::Area { shape, radiance } => {
-                let ShapeSample { p, n, pdf } = shapes[*shape as usize].sample_from(r, u)?;
+                let ShapeSample { p, n, pdf, dist } = shapes[*shape as usize].sample_from(r, u)?;
                 let w = p - r;
-                let dist = w.length();
                 if dist == 0.0 || !(pdf > 0.0) || !pdf.is_finite() {
                     return None;
                 }
