@@ -592,7 +592,7 @@ impl Accel {
     }
 
     /// Closest hit along o + t·d within (0, t_max); instances are traced through their groups.
-    #[inline]
+    #[inline(always)]
     fn intersect(&self, scene: &Scene, o: Vec3, d: Vec3, t_max: f32) -> Option<Hit> {
         let wr = WatertightRay::new(o, d);
         // (block, lane, barycentrics) of the closest triangle or analytic hit so far, or the
