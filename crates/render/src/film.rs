@@ -4,7 +4,7 @@
 //! the filter radius, weighted by the filter, and a pixel's value is Σ w·L / Σ w. Blocks are
 //! merged in a fixed order, so the image does not depend on how tiles were scheduled.
 
-use glam::{UVec2, Vec2};
+use glam::{UVec2, Vec2, Vec4};
 use std::path::Path;
 
 /// A pixel reconstruction filter (Mitsuba's `rfilter`).
@@ -44,6 +44,100 @@ fn mitchell_netravali(x: f32, b: f32, c: f32) -> f32 {
     v / 6.0
 }
 
+#[inline]
+fn box_weight(x: f32, radius: f32) -> f32 {
+    if x.abs() <= radius {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn tent_weight(x: f32, radius: f32) -> f32 {
+    (1.0 - x.abs() / radius).max(0.0)
+}
+
+#[inline]
+fn lanczos_weight(x: f32, lobes: u32) -> f32 {
+    let x = x.abs();
+    let a = lobes as f32;
+    if x < f32::EPSILON {
+        1.0
+    } else if x > a {
+        0.0
+    } else {
+        let (x1, x2) = (std::f32::consts::PI * x, std::f32::consts::PI * x / a);
+        (x1.sin() * x2.sin()) / (x1 * x2)
+    }
+}
+
+/// e^x in f32 for x in [−87, 88] (clamped there), within 1 ulp of the exact value: it is
+/// written with plain arithmetic so that a row of filter weights vectorises, where libm's `expf`
+/// is a call per weight (ten per sample for the 5×5 Gaussian footprint, ~5 % of a render).
+#[inline(always)]
+fn exp_f32(x: f32) -> f32 {
+    // 1.5·2²³: adding it rounds to an integer, held in the low mantissa bits.
+    const ROUND: f32 = 12_582_912.0;
+    // ln 2 in two parts (Cody & Waite 1980): n·LN2_HI is exact for |n| < 2¹⁵.
+    const LN2_HI: f32 = 0.693_359_375;
+    const LN2_LO: f32 = -2.121_944_4e-4;
+    let x = x.clamp(-87.0, 88.0);
+    // e^x = 2ⁿ·eʳ with n = round(x / ln 2) and |r| ≤ ln 2 / 2.
+    let j = x * std::f32::consts::LOG2_E + ROUND;
+    let n = j - ROUND;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // Taylor series of eʳ to r⁷: the remainder is below 0.35⁸/8! ≈ 6e-9 relative.
+    let poly = 1.0
+        + r * (1.0
+            + r * (0.5
+                + r * (1.0 / 6.0
+                    + r * (1.0 / 24.0
+                        + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
+    let exponent = j.to_bits() as i32 - ROUND.to_bits() as i32;
+    poly * f32::from_bits(((exponent + 127) << 23) as u32)
+}
+
+/// The Gaussian filter at `x` for the constants α = −1/(2σ²) and `bias` = e^{α(4σ)²}.
+#[inline(always)]
+fn gaussian_weight(x: f32, alpha: f32, bias: f32) -> f32 {
+    (exp_f32(alpha * x * x) - bias).max(0.0)
+}
+
+/// α and the bias of [`gaussian_weight`] for a standard deviation `stddev`.
+#[inline(always)]
+fn gaussian_constants(stddev: f32) -> (f32, f32) {
+    let alpha = -1.0 / (2.0 * stddev * stddev);
+    let r = 4.0 * stddev;
+    (alpha, exp_f32(alpha * r * r))
+}
+
+/// ⌈a⌉ as an integer (saturating like `as`): `f32::ceil` is a libm call on x86-64 without
+/// SSE4.1.
+#[inline(always)]
+fn ceil_i32(a: f32) -> i32 {
+    let t = a as i32;
+    t.saturating_add(i32::from((t as f32) < a))
+}
+
+/// ⌊a⌋ as an integer (saturating like `as`).
+#[inline(always)]
+fn floor_i32(a: f32) -> i32 {
+    let t = a as i32;
+    t.saturating_sub(i32::from((t as f32) > a))
+}
+
+/// `[weight(first + i − p) for i in 0..N]`, with a length fixed at compile time so that the
+/// loop vectorises.
+#[inline(always)]
+fn row<const N: usize>(first: i32, p: f32, weight: impl Fn(f32) -> f32) -> [f32; N] {
+    let mut out = [0f32; N];
+    for (i, w) in out.iter_mut().enumerate() {
+        *w = weight((first + i as i32) as f32 - p);
+    }
+    out
+}
+
 impl Default for Filter {
     fn default() -> Self {
         Filter::Gaussian { stddev: 0.5 }
@@ -65,23 +159,20 @@ impl Filter {
         }
     }
 
-    /// `out[i]` = [`Filter::eval`]`(first + i − p)`: the weights of a row of pixels `first`,
-    /// `first + 1`, … around a sample at `p`, with the Gaussian's constant term computed once
-    /// (two `exp` per pixel cost ~5 % of a Gaussian-filtered render).
-    #[inline]
-    pub fn eval_row(&self, first: i32, p: f32, out: &mut [f32]) {
-        if let Filter::Gaussian { stddev } = *self {
-            let alpha = -1.0 / (2.0 * stddev * stddev);
-            let r = 4.0 * stddev;
-            let bias = (alpha * r * r).exp();
-            for (i, w) in out.iter_mut().enumerate() {
-                let x = (first + i as i32) as f32 - p;
-                *w = ((alpha * x * x).exp() - bias).max(0.0);
+    /// `[eval(first + i − p) for i in 0..N]`: the weights of a row of `N` pixels `first`,
+    /// `first + 1`, … around a sample at `p` (pixels), the filter's constants computed once.
+    #[inline(always)]
+    pub fn eval_row<const N: usize>(&self, first: i32, p: f32) -> [f32; N] {
+        match *self {
+            Filter::Box { radius } => row(first, p, |x| box_weight(x, radius)),
+            Filter::Tent { radius } => row(first, p, |x| tent_weight(x, radius)),
+            Filter::Gaussian { stddev } => {
+                let (alpha, bias) = gaussian_constants(stddev);
+                row(first, p, |x| gaussian_weight(x, alpha, bias))
             }
-        } else {
-            for (i, w) in out.iter_mut().enumerate() {
-                *w = self.eval((first + i as i32) as f32 - p);
-            }
+            Filter::Mitchell { b, c } => row(first, p, |x| mitchell_netravali(x, b, c)),
+            Filter::CatmullRom => row(first, p, |x| mitchell_netravali(x, 0.0, 0.5)),
+            Filter::Lanczos { lobes } => row(first, p, |x| lanczos_weight(x, lobes)),
         }
     }
 
@@ -89,33 +180,15 @@ impl Filter {
     #[inline]
     pub fn eval(&self, x: f32) -> f32 {
         match *self {
-            Filter::Box { radius } => {
-                if x.abs() <= radius {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            Filter::Tent { radius } => (1.0 - x.abs() / radius).max(0.0),
+            Filter::Box { radius } => box_weight(x, radius),
+            Filter::Tent { radius } => tent_weight(x, radius),
             Filter::Gaussian { stddev } => {
-                let alpha = -1.0 / (2.0 * stddev * stddev);
-                let r = 4.0 * stddev;
-                ((alpha * x * x).exp() - (alpha * r * r).exp()).max(0.0)
+                let (alpha, bias) = gaussian_constants(stddev);
+                gaussian_weight(x, alpha, bias)
             }
             Filter::Mitchell { b, c } => mitchell_netravali(x, b, c),
             Filter::CatmullRom => mitchell_netravali(x, 0.0, 0.5),
-            Filter::Lanczos { lobes } => {
-                let x = x.abs();
-                let a = lobes as f32;
-                if x < f32::EPSILON {
-                    1.0
-                } else if x > a {
-                    0.0
-                } else {
-                    let (x1, x2) = (std::f32::consts::PI * x, std::f32::consts::PI * x / a);
-                    (x1.sin() * x2.sin()) / (x1 * x2)
-                }
-            }
+            Filter::Lanczos { lobes } => lanczos_weight(x, lobes),
         }
     }
 }
@@ -152,8 +225,8 @@ pub struct Block {
     pub origin: glam::IVec2,
     /// Size in pixels.
     pub size: UVec2,
-    /// Weighted linear sRGB and the weight sum, per pixel, row-major.
-    pub data: Vec<[f32; 4]>,
+    /// Weighted linear sRGB and the weight sum (x, y, z, w), per pixel, row-major.
+    pub data: Vec<Vec4>,
 }
 
 impl Block {
@@ -165,7 +238,7 @@ impl Block {
         Self {
             origin,
             size,
-            data: vec![[0.0; 4]; (size.x * size.y) as usize],
+            data: vec![Vec4::ZERO; (size.x * size.y) as usize],
         }
     }
 
@@ -175,33 +248,55 @@ impl Block {
         let r = filter.radius();
         // Pixel i has its centre at i + 0.5.
         let p = pos - Vec2::splat(0.5) - self.origin.as_vec2();
-        let x0 = ((p.x - r).ceil() as i32).max(0);
-        let x1 = ((p.x + r).floor() as i32).min(self.size.x as i32 - 1);
-        let y0 = ((p.y - r).ceil() as i32).max(0);
-        let y1 = ((p.y + r).floor() as i32).min(self.size.y as i32 - 1);
+        let x0 = ceil_i32(p.x - r).max(0);
+        let x1 = floor_i32(p.x + r).min(self.size.x as i32 - 1);
+        let y0 = ceil_i32(p.y - r).max(0);
+        let y1 = floor_i32(p.y + r).min(self.size.y as i32 - 1);
         if x0 > x1 || y0 > y1 {
             return;
         }
-        let (mut wx, mut wys) = ([0f32; 64], [0f32; 64]);
-        let nx = ((x1 - x0 + 1) as usize).min(wx.len());
-        let ny = ((y1 - y0 + 1) as usize).min(wys.len());
-        filter.eval_row(x0, p.x, &mut wx[..nx]);
-        filter.eval_row(y0, p.y, &mut wys[..ny]);
-        for (y, &wy) in (y0..=y1).zip(&wys[..ny]) {
-            if wy == 0.0 {
-                continue;
-            }
-            let row = (y as u32 * self.size.x) as usize;
-            for (i, &w) in wx.iter().enumerate().take(nx) {
-                let w = w * wy;
-                if w == 0.0 {
-                    continue;
-                }
-                let px = &mut self.data[row + (x0 as usize + i)];
-                px[0] += w * rgb[0];
-                px[1] += w * rgb[1];
-                px[2] += w * rgb[2];
-                px[3] += w;
+        let first = UVec2::new(x0 as u32, y0 as u32);
+        let n = UVec2::new((x1 - x0 + 1) as u32, (y1 - y0 + 1) as u32);
+        let value = Vec4::new(rgb[0], rgb[1], rgb[2], 1.0);
+        // Weight arrays just long enough: 1–2 pixels per axis for the box, 4 for the Gaussian,
+        // Mitchell and Catmull–Rom, 6 for Lanczos.
+        match n.max_element() {
+            0..=2 => self.splat::<2>(first, n, p, value, filter),
+            3..=4 => self.splat::<4>(first, n, p, value, filter),
+            5..=8 => self.splat::<8>(first, n, p, value, filter),
+            _ => self.splat_wide(first, n, p, value, filter),
+        }
+    }
+
+    /// [`Block::splat`] for filters wider than 8 pixels, out of line.
+    #[cold]
+    #[inline(never)]
+    fn splat_wide(&mut self, first: UVec2, n: UVec2, p: Vec2, value: Vec4, filter: &Filter) {
+        self.splat::<64>(first, n, p, value, filter);
+    }
+
+    /// Adds `value` weighted by the filter to the `n` pixels from `first` (block coordinates),
+    /// the sample being at `p`; `N` bounds the weights per row and column.
+    #[inline(always)]
+    fn splat<const N: usize>(
+        &mut self,
+        first: UVec2,
+        n: UVec2,
+        p: Vec2,
+        value: Vec4,
+        filter: &Filter,
+    ) {
+        let wx: [f32; N] = filter.eval_row(first.x as i32, p.x);
+        let wy: [f32; N] = filter.eval_row(first.y as i32, p.y);
+        let (wx, wy) = (&wx[..(n.x as usize).min(N)], &wy[..(n.y as usize).min(N)]);
+        let stride = self.size.x as usize;
+        for (j, &wyj) in wy.iter().enumerate() {
+            let start = (first.y as usize + j) * stride + first.x as usize;
+            let Some(row) = self.data.get_mut(start..start + wx.len()) else {
+                return;
+            };
+            for (px, &wxi) in row.iter_mut().zip(wx.iter()) {
+                *px += value * (wxi * wyj);
             }
         }
     }
@@ -464,21 +559,115 @@ mod tests {
             Filter::Tent { radius: 2.0 },
             Filter::default(),
             Filter::Gaussian { stddev: 1.3 },
+            Filter::Mitchell { b: 0.2, c: 0.7 },
             Filter::CatmullRom,
             Filter::Lanczos { lobes: 2 },
         ] {
             for p in [3.5f32, 7.137, 0.01] {
                 let first = (p - f.radius()).ceil() as i32;
-                let mut row = [0f32; 8];
-                f.eval_row(first, p, &mut row);
+                let row: [f32; 8] = f.eval_row(first, p);
                 for (i, w) in row.iter().enumerate() {
-                    assert_eq!(
-                        *w,
-                        f.eval((first + i as i32) as f32 - p),
-                        "{f:?} at {p}, {i}"
-                    );
+                    let x = (first + i as i32) as f32 - p;
+                    assert_eq!(*w, f.eval(x), "{f:?} at {p}, {i}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn integer_ceil_and_floor_equal_the_float_ones() {
+        let mut rng = crate::sampler::Pcg32::new(5, 6);
+        let special = [
+            0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e9, -1e9, 3e9, -3e9,
+        ];
+        let random = (0..100_000).map(|_| (rng.uniform() - 0.5) * 200.0);
+        for a in special.into_iter().chain(random).chain([f32::NAN]) {
+            assert_eq!(ceil_i32(a), a.ceil() as i32, "{a}");
+            assert_eq!(floor_i32(a), a.floor() as i32, "{a}");
+            let b = a.trunc();
+            assert_eq!((ceil_i32(b), floor_i32(b)), (b as i32, b as i32), "{b}");
+        }
+    }
+
+    /// `exp_f32` against the exact exponential over its whole range: within 1 ulp (measured
+    /// 9.7e-8 relative).
+    #[test]
+    fn exp_f32_is_within_1_ulp() {
+        let mut max_rel = 0f64;
+        let n = 1_000_000;
+        for k in 0..=n {
+            let x = (-87.0 + 175.0 * k as f64 / n as f64) as f32;
+            let exact = (x as f64).exp();
+            max_rel = max_rel.max((exp_f32(x) as f64 - exact).abs() / exact);
+        }
+        assert!(max_rel < f32::EPSILON as f64, "{max_rel:e}");
+        assert_eq!(exp_f32(0.0), 1.0);
+        println!("exp_f32: max relative error {max_rel:.3e}");
+    }
+
+    /// The Gaussian against its definition in f64 with the exact exponential, densely over
+    /// and past the support: the weights are within 1e-7 of the peak (measured 7e-8, as f32
+    /// rounding of libm's `expf` would give).
+    #[test]
+    fn gaussian_weights_match_the_exact_gaussian() {
+        for stddev in [0.5f32, 0.3, 1.0, 4.0] {
+            let f = Filter::Gaussian { stddev };
+            let r = f.radius();
+            let s = stddev as f64;
+            let mut max_err = 0f64;
+            let n = 200_000;
+            for k in 0..n {
+                let x = ((k as f64 / n as f64 * 2.0 - 1.0) * (r as f64 + 1.0)) as f32;
+                let x64 = x as f64;
+                let exact = ((-x64 * x64 / (2.0 * s * s)).exp() - (-8.0f64).exp()).max(0.0);
+                let w = f.eval(x);
+                assert!(
+                    w >= 0.0 && (x.abs() < r || w == 0.0),
+                    "σ {stddev} at {x}: {w}"
+                );
+                max_err = max_err.max((w as f64 - exact).abs());
+            }
+            assert!(max_err < 1e-7, "σ {stddev}: {max_err:e}");
+            println!("σ {stddev}: max |w − exact| = {max_err:.3e}");
+        }
+    }
+
+    /// A splat equals the separable product of the row weights, for every filter and sizes
+    /// that take both the small and the large weight arrays.
+    #[test]
+    fn splat_is_the_product_of_row_weights() {
+        for f in [
+            Filter::Box { radius: 0.5 },
+            Filter::Box { radius: 1.5 },
+            Filter::Tent { radius: 1.0 },
+            Filter::default(),
+            Filter::Gaussian { stddev: 2.5 },
+            Filter::Mitchell {
+                b: 1.0 / 3.0,
+                c: 1.0 / 3.0,
+            },
+            Filter::CatmullRom,
+            Filter::Lanczos { lobes: 3 },
+        ] {
+            let mut b = Block::new(UVec2::new(16, 16), UVec2::new(48, 48), &f);
+            let pos = Vec2::new(30.3, 29.85);
+            let rgb = [0.5, 2.0, -1.0];
+            b.put(pos, rgb, &f);
+            let p = pos - Vec2::splat(0.5) - b.origin.as_vec2();
+            let mut touched = 0;
+            for y in 0..b.size.y as i32 {
+                for x in 0..b.size.x as i32 {
+                    let (wx, wy) = (f.eval(x as f32 - p.x), f.eval(y as f32 - p.y));
+                    let inside = (x as f32 - p.x).abs() <= f.radius()
+                        && (y as f32 - p.y).abs() <= f.radius();
+                    let w = if inside { wx * wy } else { 0.0 };
+                    let want = [w * rgb[0], w * rgb[1], w * rgb[2], w];
+                    let got = b.data[(y as u32 * b.size.x + x as u32) as usize].to_array();
+                    assert_eq!(got, want, "{f:?} at ({x}, {y})");
+                    touched += usize::from(w != 0.0);
+                }
+            }
+            assert!(touched > 0, "{f:?}");
         }
     }
 

@@ -149,6 +149,7 @@ fn render_tiles(
             let mut block = Block::new(a, b, &spec.filter);
             let mut sampler = settings.sampler.build_sampler(spec.size);
             let mut bad = 0u64;
+            let aperture_sample = settings.camera.needs_aperture_sample();
             for y in a.y..b.y {
                 for x in a.x..b.x {
                     let pixel = UVec2::new(x, y);
@@ -157,7 +158,7 @@ fn render_tiles(
                         let pos = pixel.as_vec2() + sampler.next_2d();
                         let mut wl = SampledWavelengths::sample_visible(sampler.next_1d());
                         // As Mitsuba: the aperture sample is drawn only by cameras that use it.
-                        let aperture = if settings.camera.needs_aperture_sample() {
+                        let aperture = if aperture_sample {
                             sampler.next_2d()
                         } else {
                             glam::Vec2::splat(0.5)

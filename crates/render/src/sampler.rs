@@ -83,12 +83,31 @@ impl Pcg32 {
 /// numbers before two samples' streams overlap.
 const DIMENSIONS_PER_SAMPLE: u64 = 1 << 16;
 
+/// The PCG32 jump over one sample's [`DIMENSIONS_PER_SAMPLE`] steps: state ↦ mult·state +
+/// plus·inc. `advance`'s squarings with inc = 1; the increment term is linear in inc.
+const SAMPLE_JUMP: (u64, u64) = {
+    let (mut mult, mut plus) = (PCG_MULT, 1u64);
+    let mut steps = DIMENSIONS_PER_SAMPLE;
+    while steps > 1 {
+        plus = mult.wrapping_add(1).wrapping_mul(plus);
+        mult = mult.wrapping_mul(mult);
+        steps >>= 1;
+    }
+    (mult, plus)
+};
+
 /// Independent uniform random numbers, keyed by (seed, pixel) to pick a PCG stream and by
 /// (sample index, dimension) to position in it (as pbrt-v4's IndependentSampler).
 #[derive(Clone, Debug)]
 pub struct IndependentSampler {
     seed: u64,
     rng: Pcg32,
+    /// The pixel and sample index `sample_state` belongs to: the render loop takes a pixel's
+    /// samples in order, and one [`SAMPLE_JUMP`] from the previous sample's start replaces the
+    /// stream's hashing and an O(log n) advance. The numbers are the same either way.
+    last: Option<(UVec2, u32)>,
+    /// The generator's state at dimension 0 of sample `last`.
+    sample_state: u64,
 }
 
 impl IndependentSampler {
@@ -97,13 +116,31 @@ impl IndependentSampler {
         Self {
             seed,
             rng: Pcg32::new(0, 0),
+            last: None,
+            sample_state: 0,
         }
     }
-    fn start(&mut self, pixel: UVec2, index: u32, dim: u32) {
-        let key = hash(&[pixel.x as u64, pixel.y as u64, self.seed]);
-        self.rng = Pcg32::new(mix_bits(key ^ 0x5bd1_e995), key);
-        self.rng
-            .advance(index as u64 * DIMENSIONS_PER_SAMPLE + dim as u64);
+
+    /// Positions the generator at dimension 0 of sample `index` of `pixel`.
+    #[inline]
+    fn start(&mut self, pixel: UVec2, index: u32) {
+        match self.last {
+            Some((p, i)) if p == pixel && i == index => {}
+            Some((p, i)) if p == pixel && i.checked_add(1) == Some(index) => {
+                let (mult, plus) = SAMPLE_JUMP;
+                self.sample_state = mult
+                    .wrapping_mul(self.sample_state)
+                    .wrapping_add(plus.wrapping_mul(self.rng.inc));
+            }
+            _ => {
+                let key = hash(&[pixel.x as u64, pixel.y as u64, self.seed]);
+                self.rng = Pcg32::new(mix_bits(key ^ 0x5bd1_e995), key);
+                self.rng.advance(index as u64 * DIMENSIONS_PER_SAMPLE);
+                self.sample_state = self.rng.state;
+            }
+        }
+        self.last = Some((pixel, index));
+        self.rng.state = self.sample_state;
     }
 }
 
@@ -210,6 +247,8 @@ pub struct ZSobolSampler {
     log2_spp: u32,
     n_base4_digits: u32,
     morton_index: u64,
+    /// [`ZSobolSampler::scramble_hash`] of the first dimensions, which every sample uses.
+    dim_hashes: [u64; ZSobolSampler::CACHED_DIMS],
 }
 
 impl ZSobolSampler {
@@ -225,6 +264,23 @@ impl ZSobolSampler {
             log2_spp,
             n_base4_digits,
             morton_index: 0,
+            dim_hashes: std::array::from_fn(|d| Self::hash_of(d as u32, seed)),
+        }
+    }
+
+    /// Dimensions whose scrambling seed is precomputed.
+    const CACHED_DIMS: usize = 64;
+
+    fn hash_of(dim: u32, seed: u64) -> u64 {
+        hash(&[dim as u64, seed])
+    }
+
+    /// The Owen scrambling seeds of dimension `dim` (low and high 32 bits for the two axes).
+    #[inline]
+    fn scramble_hash(&self, dim: u32) -> u64 {
+        match self.dim_hashes.get(dim as usize) {
+            Some(&h) => h,
+            None => Self::hash_of(dim, self.seed),
         }
     }
 
@@ -255,13 +311,13 @@ impl ZSobolSampler {
 
     fn get_1d(&self, dim: u32) -> f32 {
         let index = self.sample_index(dim);
-        let h = hash(&[dim as u64, self.seed]) as u32;
+        let h = self.scramble_hash(dim) as u32;
         bits_to_unit(fast_owen_scramble(sobol_bits(index, 0), h))
     }
 
     fn get_2d(&self, dim: u32) -> Vec2 {
         let index = self.sample_index(dim);
-        let h = hash(&[dim as u64, self.seed]);
+        let h = self.scramble_hash(dim);
         Vec2::new(
             bits_to_unit(fast_owen_scramble(sobol_bits(index, 0), h as u32)),
             bits_to_unit(fast_owen_scramble(sobol_bits(index, 1), (h >> 32) as u32)),
@@ -294,7 +350,7 @@ impl Sampler {
     pub fn start_pixel_sample(&mut self, pixel: UVec2, index: u32) {
         self.dim = 0;
         match &mut self.kind {
-            SamplerKind::Independent(s) => s.start(pixel, index, 0),
+            SamplerKind::Independent(s) => s.start(pixel, index),
             SamplerKind::ZSobol(s) => s.start(pixel, index),
         }
     }
@@ -338,6 +394,52 @@ mod tests {
         assert_eq!(a.next_u32(), b.next_u32());
     }
 
+    /// The stream of (seed, pixel, index) as defined: hash the pixel, advance to the sample.
+    fn independent_reference(seed: u64, pixel: UVec2, index: u32, n: usize) -> Vec<f32> {
+        let key = hash(&[pixel.x as u64, pixel.y as u64, seed]);
+        let mut rng = Pcg32::new(mix_bits(key ^ 0x5bd1_e995), key);
+        rng.advance(index as u64 * DIMENSIONS_PER_SAMPLE);
+        (0..n).map(|_| rng.uniform()).collect()
+    }
+
+    /// Consecutive samples of a pixel take a jump from the previous one; any order of
+    /// (pixel, index) gives the reference stream.
+    #[test]
+    fn independent_jumps_equal_the_reference_stream() {
+        let seed = 1234;
+        let mut s = Sampler::new(SamplerKind::Independent(IndependentSampler::new(seed)));
+        let order = [
+            (UVec2::new(3, 5), 0u32),
+            (UVec2::new(3, 5), 1),
+            (UVec2::new(3, 5), 2),
+            (UVec2::new(3, 5), 2),
+            (UVec2::new(3, 5), 7),
+            (UVec2::new(3, 5), 8),
+            (UVec2::new(4, 5), 9),
+            (UVec2::new(4, 5), 10),
+            (UVec2::new(3, 5), 3),
+            (UVec2::new(0, 0), u32::MAX - 1),
+            (UVec2::new(0, 0), u32::MAX),
+            (UVec2::new(0, 0), 0),
+        ];
+        for (pixel, index) in order {
+            s.start_pixel_sample(pixel, index);
+            let got: Vec<f32> = (0..9).map(|_| s.next_1d()).collect();
+            assert_eq!(
+                got,
+                independent_reference(seed, pixel, index, 9),
+                "{pixel} {index}"
+            );
+        }
+        // A long run of a pixel's samples stays on the reference.
+        for index in 0..300 {
+            s.start_pixel_sample(UVec2::new(17, 2), index);
+            let got = s.next_2d();
+            let want = independent_reference(seed, UVec2::new(17, 2), index, 2);
+            assert_eq!([got.x, got.y], [want[0], want[1]], "{index}");
+        }
+    }
+
     #[test]
     fn samples_are_pure_functions_of_their_keys() {
         for kind in [
@@ -372,6 +474,25 @@ mod tests {
                 cells[(p.x * 4.0) as usize * 4 + (p.y * 4.0) as usize] += 1;
             }
             assert!(cells.iter().all(|&c| c == 1), "pixel {pixel}: {cells:?}");
+        }
+    }
+
+    /// The cached scrambling seeds give the numbers of the defining hash, below and above
+    /// the cached dimensions.
+    #[test]
+    fn zsobol_cached_hashes_equal_the_definition() {
+        let seed = 99;
+        let mut s = ZSobolSampler::new(8, UVec2::new(40, 30), seed);
+        s.start(UVec2::new(7, 11), 5);
+        for dim in 0..(ZSobolSampler::CACHED_DIMS as u32 + 8) {
+            let h = hash(&[dim as u64, seed]);
+            let index = s.sample_index(dim);
+            let want = Vec2::new(
+                bits_to_unit(fast_owen_scramble(sobol_bits(index, 0), h as u32)),
+                bits_to_unit(fast_owen_scramble(sobol_bits(index, 1), (h >> 32) as u32)),
+            );
+            assert_eq!(s.get_2d(dim), want, "dim {dim}");
+            assert_eq!(s.get_1d(dim), want.x, "dim {dim}");
         }
     }
 
