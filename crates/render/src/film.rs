@@ -112,21 +112,6 @@ fn gaussian_constants(stddev: f32) -> (f32, f32) {
     (alpha, exp_f32(alpha * r * r))
 }
 
-/// ⌈a⌉ as an integer (saturating like `as`): `f32::ceil` is a libm call on x86-64 without
-/// SSE4.1.
-#[inline(always)]
-fn ceil_i32(a: f32) -> i32 {
-    let t = a as i32;
-    t.saturating_add(i32::from((t as f32) < a))
-}
-
-/// ⌊a⌋ as an integer (saturating like `as`).
-#[inline(always)]
-fn floor_i32(a: f32) -> i32 {
-    let t = a as i32;
-    t.saturating_sub(i32::from((t as f32) > a))
-}
-
 /// `[weight(first + i − p) for i in 0..N]`, with a length fixed at compile time so that the
 /// loop vectorises.
 #[inline(always)]
@@ -248,10 +233,15 @@ impl Block {
         let r = filter.radius();
         // Pixel i has its centre at i + 0.5.
         let p = pos - Vec2::splat(0.5) - self.origin.as_vec2();
-        let x0 = ceil_i32(p.x - r).max(0);
-        let x1 = floor_i32(p.x + r).min(self.size.x as i32 - 1);
-        let y0 = ceil_i32(p.y - r).max(0);
-        let y1 = floor_i32(p.y + r).min(self.size.y as i32 - 1);
+        // The pixels within the radius: ⌈p − r⌉ = −⌊r − p⌋ and ⌊p + r⌋, four at once (glam's
+        // floor needs no libm call, unlike `f32::floor` on x86-64 without SSE4.1).
+        let ends =
+            Vec4::new(r - p.x, r - p.y, p.x + r, p.y + r).floor() * Vec4::new(-1.0, -1.0, 1.0, 1.0);
+        let ends = ends.as_ivec4();
+        let x0 = ends.x.max(0);
+        let y0 = ends.y.max(0);
+        let x1 = ends.z.min(self.size.x as i32 - 1);
+        let y1 = ends.w.min(self.size.y as i32 - 1);
         if x0 > x1 || y0 > y1 {
             return;
         }
@@ -288,15 +278,21 @@ impl Block {
     ) {
         let wx: [f32; N] = filter.eval_row(first.x as i32, p.x);
         let wy: [f32; N] = filter.eval_row(first.y as i32, p.y);
-        let (wx, wy) = (&wx[..(n.x as usize).min(N)], &wy[..(n.y as usize).min(N)]);
+        // The value weighted by each column's weight, then by each row's: one 4-wide
+        // multiply-add per pixel.
+        let columns: [Vec4; N] = std::array::from_fn(|i| value * wx[i]);
+        let (columns, wy) = (
+            &columns[..(n.x as usize).min(N)],
+            &wy[..(n.y as usize).min(N)],
+        );
         let stride = self.size.x as usize;
         for (j, &wyj) in wy.iter().enumerate() {
             let start = (first.y as usize + j) * stride + first.x as usize;
-            let Some(row) = self.data.get_mut(start..start + wx.len()) else {
+            let Some(row) = self.data.get_mut(start..start + columns.len()) else {
                 return;
             };
-            for (px, &wxi) in row.iter_mut().zip(wx.iter()) {
-                *px += value * (wxi * wyj);
+            for (px, &c) in row.iter_mut().zip(columns) {
+                *px += c * wyj;
             }
         }
     }
@@ -574,18 +570,33 @@ mod tests {
         }
     }
 
+    /// The footprint of a splat is the pixels within the radius, as ⌈p − r⌉ … ⌊p + r⌋ with
+    /// `f32::ceil`/`floor` give it, near and on pixel boundaries too.
     #[test]
-    fn integer_ceil_and_floor_equal_the_float_ones() {
+    fn splat_footprint_matches_ceil_and_floor() {
+        let f = Filter::Box { radius: 1.5 };
         let mut rng = crate::sampler::Pcg32::new(5, 6);
-        let special = [
-            0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5, 1e9, -1e9, 3e9, -3e9,
-        ];
-        let random = (0..100_000).map(|_| (rng.uniform() - 0.5) * 200.0);
-        for a in special.into_iter().chain(random).chain([f32::NAN]) {
-            assert_eq!(ceil_i32(a), a.ceil() as i32, "{a}");
-            assert_eq!(floor_i32(a), a.floor() as i32, "{a}");
-            let b = a.trunc();
-            assert_eq!((ceil_i32(b), floor_i32(b)), (b as i32, b as i32), "{b}");
+        for k in 0..20_000 {
+            let mut b = Block::new(UVec2::new(8, 8), UVec2::new(40, 40), &f);
+            let pos = if k % 2 == 0 {
+                Vec2::new(8.0 + 32.0 * rng.uniform(), 8.0 + 32.0 * rng.uniform())
+            } else {
+                // Exactly on and next to boundaries.
+                let q = |u: f32| 8.0 + (u * 64.0).floor() * 0.5;
+                Vec2::new(q(rng.uniform()), q(rng.uniform()))
+            };
+            b.put(pos, [1.0; 3], &f);
+            let p = pos - Vec2::splat(0.5) - b.origin.as_vec2();
+            let r = f.radius();
+            let (x0, x1) = ((p.x - r).ceil() as i32, (p.x + r).floor() as i32);
+            let (y0, y1) = ((p.y - r).ceil() as i32, (p.y + r).floor() as i32);
+            for y in 0..b.size.y as i32 {
+                for x in 0..b.size.x as i32 {
+                    let inside = (x0..=x1).contains(&x) && (y0..=y1).contains(&y);
+                    let w = b.data[(y as u32 * b.size.x + x as u32) as usize].w;
+                    assert_eq!(w != 0.0, inside, "{pos} at ({x}, {y})");
+                }
+            }
         }
     }
 
@@ -660,8 +671,17 @@ mod tests {
                     let (wx, wy) = (f.eval(x as f32 - p.x), f.eval(y as f32 - p.y));
                     let inside = (x as f32 - p.x).abs() <= f.radius()
                         && (y as f32 - p.y).abs() <= f.radius();
-                    let w = if inside { wx * wy } else { 0.0 };
-                    let want = [w * rgb[0], w * rgb[1], w * rgb[2], w];
+                    let want = if inside {
+                        [
+                            rgb[0] * wx * wy,
+                            rgb[1] * wx * wy,
+                            rgb[2] * wx * wy,
+                            wx * wy,
+                        ]
+                    } else {
+                        [0.0; 4]
+                    };
+                    let w = want[3];
                     let got = b.data[(y as u32 * b.size.x + x as u32) as usize].to_array();
                     assert_eq!(got, want, "{f:?} at ({x}, {y})");
                     touched += usize::from(w != 0.0);
