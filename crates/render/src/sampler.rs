@@ -248,7 +248,7 @@ pub struct ZSobolSampler {
     n_base4_digits: u32,
     morton_index: u64,
     /// [`ZSobolSampler::scramble_hash`] of the first dimensions, which every sample uses.
-    dim_hashes: [u64; ZSobolSampler::CACHED_DIMS],
+    dim_hashes: Box<[u64; ZSobolSampler::CACHED_DIMS]>,
 }
 
 impl ZSobolSampler {
@@ -264,7 +264,7 @@ impl ZSobolSampler {
             log2_spp,
             n_base4_digits,
             morton_index: 0,
-            dim_hashes: std::array::from_fn(|d| Self::hash_of(d as u32, seed)),
+            dim_hashes: Box::new(std::array::from_fn(|d| Self::hash_of(d as u32, seed))),
         }
     }
 
