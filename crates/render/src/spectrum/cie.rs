@@ -5,6 +5,7 @@
 //! The tables are resampled once to 1 nm over the visible range and looked up with linear
 //! interpolation.
 
+use glam::{BVec4A, Vec4};
 use std::sync::OnceLock;
 
 /// Shortest wavelength the renderer samples, in nanometres.
@@ -17,9 +18,8 @@ pub const CIE_Y_INTEGRAL: f32 = 106.856895;
 const N_SAMPLES: usize = (LAMBDA_MAX - LAMBDA_MIN) as usize + 1;
 
 struct Tables {
-    x: [f32; N_SAMPLES],
-    y: [f32; N_SAMPLES],
-    z: [f32; N_SAMPLES],
+    /// (x̄, ȳ, z̄, 0) per nm, interleaved so that one lookup interpolates all three.
+    xyz: [Vec4; N_SAMPLES],
     /// D65 divided by its luminance, so that it lands on the film as sRGB (1, 1, 1).
     d65: [f32; N_SAMPLES],
 }
@@ -40,18 +40,13 @@ fn tables() -> &'static Tables {
         let cmf = parse_csv(include_str!("../../data/cie1931_2deg_cmf_1nm.csv"));
         let d65 = parse_csv(include_str!("../../data/cie_d65_spd.csv"));
         let mut t = Tables {
-            x: [0.0; N_SAMPLES],
-            y: [0.0; N_SAMPLES],
-            z: [0.0; N_SAMPLES],
+            xyz: [Vec4::ZERO; N_SAMPLES],
             d65: [0.0; N_SAMPLES],
         };
         for row in &cmf {
             let i = row[0] - LAMBDA_MIN as f64;
             if (0.0..N_SAMPLES as f64).contains(&i) {
-                let i = i as usize;
-                t.x[i] = row[1] as f32;
-                t.y[i] = row[2] as f32;
-                t.z[i] = row[3] as f32;
+                t.xyz[i as usize] = Vec4::new(row[1] as f32, row[2] as f32, row[3] as f32, 0.0);
             }
         }
         let d65_at = |lambda: f64| -> f64 {
@@ -71,8 +66,8 @@ fn tables() -> &'static Tables {
         let (mut y_d65, mut y_sum) = (0.0f64, 0.0f64);
         for (i, di) in d.iter_mut().enumerate() {
             *di = d65_at(LAMBDA_MIN as f64 + i as f64);
-            y_d65 += *di * t.y[i] as f64;
-            y_sum += t.y[i] as f64;
+            y_d65 += *di * t.xyz[i].y as f64;
+            y_sum += t.xyz[i].y as f64;
         }
         let norm = y_sum / y_d65;
         for i in 0..N_SAMPLES {
@@ -82,32 +77,64 @@ fn tables() -> &'static Tables {
     })
 }
 
+/// The 1 nm cell of `lambda` nm: its index and the fraction into it; None outside 360–830 nm.
 #[inline]
-fn lookup(table: &[f32; N_SAMPLES], lambda: f32) -> f32 {
+fn cell(lambda: f32) -> Option<(usize, f32)> {
     let x = lambda - LAMBDA_MIN;
     if !(0.0..=(N_SAMPLES - 1) as f32).contains(&x) {
-        return 0.0;
+        return None;
     }
     let i = (x as usize).min(N_SAMPLES - 2);
-    let f = x - i as f32;
-    table[i] * (1.0 - f) + table[i + 1] * f
+    Some((i, x - i as f32))
+}
+
+/// [`cell`] of four wavelengths: the indices (valid even outside the range), the fractions,
+/// and which lanes lie in 360–830 nm.
+#[inline]
+fn cells4(lambda: Vec4) -> ([usize; 4], Vec4, BVec4A) {
+    let x = lambda - Vec4::splat(LAMBDA_MIN);
+    let inside = x.cmpge(Vec4::ZERO) & x.cmple(Vec4::splat((N_SAMPLES - 1) as f32));
+    // `as usize` saturates (NaN → 0), so out-of-range lanes index the table safely and are
+    // masked out afterwards.
+    let i = x.to_array().map(|v| (v as usize).min(N_SAMPLES - 2));
+    let f = x - Vec4::from_array(i.map(|i| i as f32));
+    (i, f, inside)
+}
+
+#[inline]
+fn lookup(table: &[f32; N_SAMPLES], lambda: f32) -> f32 {
+    match cell(lambda) {
+        Some((i, f)) => table[i] * (1.0 - f) + table[i + 1] * f,
+        None => 0.0,
+    }
+}
+
+/// (x̄, ȳ, z̄, 0) at `lambda` nm, interpolated as [`lookup`] does each component.
+#[inline]
+fn xyz_row(t: &Tables, lambda: f32) -> Vec4 {
+    match cell(lambda) {
+        Some((i, f)) => t.xyz[i] * (1.0 - f) + t.xyz[i + 1] * f,
+        None => Vec4::ZERO,
+    }
 }
 
 /// The CIE 1931 2° matching functions (x̄, ȳ, z̄) at `lambda` nm; 0 outside 360–830 nm.
 #[inline]
 pub fn xyz_bar(lambda: f32) -> [f32; 3] {
+    xyz_row(tables(), lambda).truncate().to_array()
+}
+
+/// (x̄, ȳ, z̄, 0) at each of four wavelengths (nm), the same values as [`xyz_bar`].
+#[inline]
+pub fn xyz_bar4(lambda: [f32; 4]) -> [Vec4; 4] {
     let t = tables();
-    [
-        lookup(&t.x, lambda),
-        lookup(&t.y, lambda),
-        lookup(&t.z, lambda),
-    ]
+    lambda.map(|l| xyz_row(t, l))
 }
 
 /// ȳ(λ) alone (photopic luminous efficiency), 0 outside 360–830 nm.
 #[inline]
 pub fn y_bar(lambda: f32) -> f32 {
-    lookup(&tables().y, lambda)
+    xyz_row(tables(), lambda).y
 }
 
 /// CIE D65 at `lambda` nm, scaled so that its luminance Y = ∫ȳ D65 / ∫ȳ is 1: on the film it
@@ -118,6 +145,16 @@ pub fn d65(lambda: f32) -> f32 {
     lookup(&tables().d65, lambda)
 }
 
+/// [`d65`] at four wavelengths (nm) at once, with the same values.
+#[inline]
+pub fn d65_4(lambda: Vec4) -> Vec4 {
+    let t = &tables().d65;
+    let (i, f, inside) = cells4(lambda);
+    let a = Vec4::from_array(i.map(|i| t[i]));
+    let b = Vec4::from_array(i.map(|i| t[i + 1]));
+    Vec4::select(inside, a * (Vec4::ONE - f) + b * f, Vec4::ZERO)
+}
+
 /// Integrates `f(λ)` against the CIE matching functions at 1 nm over 360–830 nm and returns
 /// CIE XYZ normalised by ∫ȳ (so the equal-energy spectrum f = 1 has Y = 1).
 pub fn spectrum_to_xyz(f: impl Fn(f32) -> f32) -> [f32; 3] {
@@ -126,10 +163,11 @@ pub fn spectrum_to_xyz(f: impl Fn(f32) -> f32) -> [f32; 3] {
     let mut y_sum = 0f64;
     for i in 0..N_SAMPLES {
         let v = f(LAMBDA_MIN + i as f32) as f64;
-        xyz[0] += v * t.x[i] as f64;
-        xyz[1] += v * t.y[i] as f64;
-        xyz[2] += v * t.z[i] as f64;
-        y_sum += t.y[i] as f64;
+        let b = t.xyz[i];
+        xyz[0] += v * b.x as f64;
+        xyz[1] += v * b.y as f64;
+        xyz[2] += v * b.z as f64;
+        y_sum += b.y as f64;
     }
     xyz.map(|c| (c / y_sum) as f32)
 }
@@ -140,7 +178,7 @@ mod tests {
 
     #[test]
     fn y_integral_matches_mitsuba_constant() {
-        let s: f64 = tables().y.iter().map(|&v| v as f64).sum();
+        let s: f64 = tables().xyz.iter().map(|v| v.y as f64).sum();
         assert!((s as f32 - CIE_Y_INTEGRAL).abs() < 1e-3, "∫ȳ = {s}");
     }
 

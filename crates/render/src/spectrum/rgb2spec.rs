@@ -17,6 +17,7 @@
 //! components (l+1) mod 3 and (l+2) mod 3 equal z_k·i/(res−1) and z_k·j/(res−1). The coefficients
 //! are those of S(c₀λ² + c₁λ + c₂) with λ in nanometres.
 
+use glam::Vec4;
 use std::sync::OnceLock;
 
 static SRGB_TABLE_BYTES: &[u8] = include_bytes!("../../data/srgb_rgb2spec.bin");
@@ -32,6 +33,19 @@ pub fn sigmoid_polynomial(c: [f32; 3], lambda: f32) -> f32 {
     }
     // JH19, eq. 9: the algebraic sigmoid.
     0.5 + x / (2.0 * (1.0 + x * x).sqrt())
+}
+
+/// [`sigmoid_polynomial`] at four wavelengths (nm) at once: the same operations in the same
+/// order lane by lane, hence the same values.
+#[inline]
+pub fn sigmoid_polynomial4(c: [f32; 3], lambda: Vec4) -> Vec4 {
+    // JH19, eq. 8 (Horner) and eq. 9 (the algebraic sigmoid), as in `sigmoid_polynomial`.
+    let x = (Vec4::splat(c[0]) * lambda + Vec4::splat(c[1])) * lambda + Vec4::splat(c[2]);
+    let root = Vec4::from_array((Vec4::ONE + x * x).to_array().map(f32::sqrt));
+    let s = Vec4::splat(0.5) + x / (Vec4::splat(2.0) * root);
+    // ±∞ (the coefficients of black and white) would give ∞/∞ = NaN: their limits 0 and 1.
+    let limit = Vec4::select(x.cmpgt(Vec4::ZERO), Vec4::ONE, Vec4::ZERO);
+    Vec4::select(x.abs().cmpeq(Vec4::INFINITY), limit, s)
 }
 
 /// Precomputed sigmoid-polynomial coefficients over the RGB cube of one colour space.

@@ -1,6 +1,7 @@
 //! Value types carried along a path: four wavelengths and a spectral value at each.
 
-use super::cie::{xyz_bar, CIE_Y_INTEGRAL, LAMBDA_MAX, LAMBDA_MIN};
+use super::cie::{xyz_bar4, CIE_Y_INTEGRAL, LAMBDA_MAX, LAMBDA_MIN};
+use glam::Vec4;
 use std::ops::{Add, AddAssign, Div, DivAssign, Index, IndexMut, Mul, MulAssign, Neg, Sub};
 
 /// Wavelengths per camera path.
@@ -195,16 +196,21 @@ impl SampledWavelengths {
     /// Four wavelengths from one uniform number: the hero λ₀ from `u`, the others from
     /// `u + i/4 (mod 1)`, each through the visible-range inverse CDF (stratified over the pdf).
     pub fn sample_visible(u: f32) -> Self {
-        let mut lambda = [0.0; N_WAVELENGTHS];
-        let mut pdf = [0.0; N_WAVELENGTHS];
-        for i in 0..N_WAVELENGTHS {
-            let mut up = u + i as f32 / N_WAVELENGTHS as f32;
-            if up >= 1.0 {
-                up -= 1.0;
-            }
-            (lambda[i], pdf[i]) = sample_visible_wavelength_with_pdf(up);
+        // `sample_visible_wavelength_with_pdf` four lanes wide (the same operations, so the
+        // same values); only the logarithm is taken lane by lane.
+        let up = Vec4::splat(u) + Vec4::new(0.0, 0.25, 0.5, 0.75);
+        let up = Vec4::select(up.cmpge(Vec4::ONE), up - Vec4::ONE, up);
+        let y = Vec4::splat(0.856_910_6) - Vec4::splat(1.827_502) * up;
+        let ratio = (Vec4::ONE + y) / (Vec4::ONE - y);
+        let atanh = Vec4::splat(0.5) * Vec4::from_array(ratio.to_array().map(f32::ln));
+        let lambda = (Vec4::splat(538.0) - Vec4::splat(138.888_89) * atanh)
+            .max(Vec4::splat(LAMBDA_MIN))
+            .min(Vec4::splat(LAMBDA_MAX));
+        let pdf = Vec4::splat(0.003_939_804_2) * (Vec4::ONE - y * y);
+        Self {
+            lambda: lambda.to_array(),
+            pdf: pdf.to_array(),
         }
-        Self { lambda, pdf }
     }
 
     /// Four wavelengths spaced uniformly over 360–830 nm from `u` (pdf 1/470 each).
@@ -257,18 +263,19 @@ impl SampledWavelengths {
     /// Converts a spectral radiance sample at these wavelengths to CIE XYZ: the Monte Carlo
     /// estimate (1/N) Σ x̄(λᵢ) L(λᵢ) / p(λᵢ), normalised by ∫ȳ as Mitsuba 3 does.
     pub fn to_xyz(&self, l: SampledSpectrum) -> [f32; 3] {
-        let mut xyz = [0.0f32; 3];
-        for i in 0..N_WAVELENGTHS {
-            if self.pdf[i] == 0.0 {
-                continue;
-            }
-            let w = l.0[i] / self.pdf[i];
-            let b = xyz_bar(self.lambda[i]);
-            xyz[0] += b[0] * w;
-            xyz[1] += b[1] * w;
-            xyz[2] += b[2] * w;
-        }
-        xyz.map(|c| c / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
+        let pdf = Vec4::from_array(self.pdf);
+        // A terminated wavelength (pdf 0) contributes nothing, whatever its value.
+        let w = Vec4::select(
+            pdf.cmpne(Vec4::ZERO),
+            Vec4::from_array(l.0) / pdf,
+            Vec4::ZERO,
+        )
+        .to_array();
+        let b = xyz_bar4(self.lambda);
+        let xyz = b[0] * w[0] + b[1] * w[1] + b[2] * w[2] + b[3] * w[3];
+        (xyz / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
+            .truncate()
+            .to_array()
     }
 
     /// [`Self::to_xyz`] of each wavelength's part of `l` alone (zero for a terminated
@@ -339,6 +346,70 @@ mod tests {
         }
         // 46 degrees of freedom: the 0.999 quantile is about 81.
         assert!(chi2 < 81.0, "χ² = {chi2}");
+    }
+
+    /// The four-lane `sample_visible` gives the scalar inverse CDF's values bit for bit.
+    #[test]
+    fn sample_visible_matches_scalar() {
+        let mut rng = crate::sampler::Pcg32::new(11, 5);
+        let us = (0..20_000).map(|_| rng.uniform()).chain([
+            0.0,
+            0.25,
+            0.5,
+            0.75,
+            0.25f32.next_down(),
+            1.0f32.next_down(),
+        ]);
+        for u in us {
+            let wl = SampledWavelengths::sample_visible(u);
+            for i in 0..N_WAVELENGTHS {
+                let mut up = u + i as f32 / N_WAVELENGTHS as f32;
+                if up >= 1.0 {
+                    up -= 1.0;
+                }
+                let (l, p) = sample_visible_wavelength_with_pdf(up);
+                assert_eq!(wl.lambda[i].to_bits(), l.to_bits(), "u {u} lane {i}");
+                assert_eq!(wl.pdf[i].to_bits(), p.to_bits(), "u {u} lane {i}");
+            }
+        }
+    }
+
+    /// `to_xyz` gives the per-wavelength sum of x̄ L / p bit for bit, terminated wavelengths
+    /// and wavelengths outside the CMF table included.
+    #[test]
+    fn to_xyz_matches_per_wavelength_sum() {
+        let reference = |wl: &SampledWavelengths, l: SampledSpectrum| {
+            let mut xyz = [0.0f32; 3];
+            for i in 0..N_WAVELENGTHS {
+                if wl.pdf[i] == 0.0 {
+                    continue;
+                }
+                let w = l.0[i] / wl.pdf[i];
+                let b = super::super::cie::xyz_bar(wl.lambda[i]);
+                for c in 0..3 {
+                    xyz[c] += b[c] * w;
+                }
+            }
+            xyz.map(|c| c / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
+        };
+        let mut rng = crate::sampler::Pcg32::new(13, 1);
+        for k in 0..20_000 {
+            let mut wl = SampledWavelengths::sample_visible(rng.uniform());
+            if k % 5 == 0 {
+                wl.lambda[1] = 300.0 + 600.0 * rng.uniform();
+                wl.lambda[2] = [LAMBDA_MIN, LAMBDA_MAX, 829.5, 360.5][k % 4];
+            }
+            if k % 7 == 0 {
+                wl.terminate_secondary();
+            }
+            let l = SampledSpectrum::from_fn(|_| 10.0 * rng.uniform() - 1.0);
+            let (got, want) = (wl.to_xyz(l), reference(&wl, l));
+            assert_eq!(
+                got.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "{wl:?} {l:?}"
+            );
+        }
     }
 
     #[test]

@@ -1,8 +1,13 @@
 //! Spectral distributions: functions of wavelength that materials and lights are made of.
 
-use super::cie::{d65, LAMBDA_MAX, LAMBDA_MIN};
-use super::rgb2spec::{sigmoid_polynomial, RgbToSpectrumTable};
-use super::sampled::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+use super::cie::{d65, d65_4, LAMBDA_MAX, LAMBDA_MIN};
+use super::rgb2spec::{sigmoid_polynomial, sigmoid_polynomial4, RgbToSpectrumTable};
+use super::sampled::{SampledSpectrum, SampledWavelengths};
+use glam::Vec4;
+
+/// Tables up to this many entries are searched by counting, all four lanes at once; longer
+/// ones by bisection lane by lane.
+const COUNTING_SEARCH_MAX: usize = 16;
 
 /// Why a spectrum could not be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -77,6 +82,42 @@ impl PiecewiseLinear {
             - 1;
         let t = (lambda - self.lambda[i]) / (self.lambda[i + 1] - self.lambda[i]);
         self.values[i] * (1.0 - t) + self.values[i + 1] * t
+    }
+    /// [`Self::eval`] at four wavelengths (nm), with the same values.
+    #[inline]
+    pub fn eval4(&self, lambda: [f32; 4]) -> [f32; 4] {
+        let n = self.lambda.len();
+        if n == 1 {
+            return lambda.map(|l| self.eval(l));
+        }
+        let i = if n <= COUNTING_SEARCH_MAX {
+            // partition_point(|l| l <= λ) is the number of table wavelengths ≤ λ.
+            let l4 = Vec4::from_array(lambda);
+            let mut count = [0usize; 4];
+            for &t in &self.lambda {
+                let le = Vec4::splat(t).cmple(l4).bitmask();
+                for (k, c) in count.iter_mut().enumerate() {
+                    *c += (le >> k) as usize & 1;
+                }
+            }
+            count.map(|c| c.clamp(1, n - 1) - 1)
+        } else {
+            lambda.map(|l| self.lambda.partition_point(|&t| t <= l).clamp(1, n - 1) - 1)
+        };
+        let l4 = Vec4::from_array(lambda);
+        let (l0, l1) = (
+            Vec4::from_array(i.map(|i| self.lambda[i])),
+            Vec4::from_array(i.map(|i| self.lambda[i + 1])),
+        );
+        let (v0, v1) = (
+            Vec4::from_array(i.map(|i| self.values[i])),
+            Vec4::from_array(i.map(|i| self.values[i + 1])),
+        );
+        let t = (l4 - l0) / (l1 - l0);
+        let v = v0 * (Vec4::ONE - t) + v1 * t;
+        let outside =
+            l4.cmplt(Vec4::splat(self.lambda[0])) | l4.cmpgt(Vec4::splat(self.lambda[n - 1]));
+        Vec4::select(outside, Vec4::ZERO, v).to_array()
     }
     /// Largest value in the table.
     pub fn max_value(&self) -> f32 {
@@ -202,12 +243,23 @@ impl Spectrum {
     /// Values at the wavelengths of a path.
     #[inline]
     pub fn sample(&self, wl: &SampledWavelengths) -> SampledSpectrum {
-        match self {
-            Spectrum::Constant(v) => SampledSpectrum::splat(*v),
-            _ => SampledSpectrum(std::array::from_fn::<f32, N_WAVELENGTHS, _>(|i| {
-                self.eval(wl.lambda[i])
-            })),
-        }
+        // One match, then the four wavelengths together; each arm performs `eval`'s operations
+        // in `eval`'s order, so the values are the same.
+        let l = Vec4::from_array(wl.lambda);
+        let v = match self {
+            Spectrum::Constant(v) => return SampledSpectrum::splat(*v),
+            Spectrum::Table(t) => return SampledSpectrum(t.eval4(wl.lambda)),
+            Spectrum::Blackbody { .. } => return SampledSpectrum(wl.lambda.map(|l| self.eval(l))),
+            Spectrum::D65 { scale } => Vec4::splat(*scale) * d65_4(l),
+            Spectrum::RgbAlbedo { coeffs } => sigmoid_polynomial4(*coeffs, l),
+            Spectrum::RgbUnbounded { coeffs, scale } => {
+                Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l)
+            }
+            Spectrum::RgbIlluminant { coeffs, scale } => {
+                Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l) * d65_4(l)
+            }
+        };
+        SampledSpectrum(v.to_array())
     }
 
     /// True when the spectrum is 0 everywhere it can be evaluated.
@@ -283,6 +335,85 @@ mod tests {
     use super::super::cie::spectrum_to_xyz;
     use super::super::color::xyz_to_linear_srgb;
     use super::*;
+
+    /// Wavelengths (nm) to compare `sample` with `eval` at: random ones over and beyond the
+    /// visible range, the range's bounds and their float neighbours, and `extra` (table nodes).
+    fn test_wavelengths(extra: &[f32]) -> Vec<f32> {
+        let mut rng = crate::sampler::Pcg32::new(7, 3);
+        let mut l: Vec<f32> = (0..4000).map(|_| 300.0 + 600.0 * rng.uniform()).collect();
+        for e in [LAMBDA_MIN, LAMBDA_MAX, 500.0].iter().chain(extra) {
+            l.extend([e.next_down(), *e, e.next_up()]);
+        }
+        l.extend([0.0, -1.0, 1e30, f32::INFINITY, f32::NEG_INFINITY]);
+        while l.len() % 4 != 0 {
+            l.push(550.0);
+        }
+        l
+    }
+
+    /// `sample` (four lanes at once) gives `eval`'s values bit for bit, for every variant.
+    #[test]
+    fn sample_matches_eval_bit_for_bit() {
+        let irregular: Vec<f32> = (0..40)
+            .map(|i| 350.0 + 12.5 * i as f32 + (i % 3) as f32)
+            .collect();
+        let irregular_values: Vec<f32> = (0..40).map(|i| ((i * 7) % 11) as f32 * 0.1).collect();
+        let mut spectra = vec![
+            Spectrum::Constant(0.3),
+            Spectrum::Table(PiecewiseLinear::new(vec![550.0], vec![2.0]).unwrap()),
+            Spectrum::Table(PiecewiseLinear::new(vec![400.0, 700.0], vec![0.5, 1.5]).unwrap()),
+            Spectrum::Table(
+                PiecewiseLinear::new(
+                    vec![360.0, 450.0, 520.0, 600.0, 700.0, 830.0],
+                    vec![0.3, 0.35, 0.6, 0.8, 0.75, 0.7],
+                )
+                .unwrap(),
+            ),
+            Spectrum::Table(PiecewiseLinear::new(irregular, irregular_values).unwrap()),
+            Spectrum::Blackbody {
+                temperature: 3200.0,
+                scale: 1e-4,
+            },
+            Spectrum::D65 { scale: 2.5 },
+        ];
+        for rgb in [
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [0.5, 0.5, 0.5],
+            [0.725, 0.71, 0.68],
+            [0.63, 0.065, 0.05],
+            [0.14, 0.45, 0.091],
+            [0.0, 0.0, 1.0],
+        ] {
+            spectra.push(Spectrum::rgb_albedo(rgb).unwrap());
+            spectra.push(Spectrum::rgb_unbounded(rgb.map(|v| 3.0 * v)).unwrap());
+            spectra.push(Spectrum::rgb_illuminant(rgb.map(|v| 17.0 * v)).unwrap());
+        }
+        for s in &spectra {
+            let nodes = match s {
+                Spectrum::Table(t) => t.wavelengths().to_vec(),
+                _ => vec![],
+            };
+            let l = test_wavelengths(&nodes);
+            for c in l.chunks_exact(4) {
+                let wl = SampledWavelengths {
+                    lambda: [c[0], c[1], c[2], c[3]],
+                    pdf: [1.0; 4],
+                };
+                let got = s.sample(&wl);
+                for k in 0..4 {
+                    let want = s.eval(c[k]);
+                    assert_eq!(
+                        got[k].to_bits(),
+                        want.to_bits(),
+                        "{s:?} at {} nm: sample {} eval {want}",
+                        c[k],
+                        got[k]
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn table_is_zero_outside_and_linear_inside() {

@@ -11,10 +11,10 @@ pub mod bitmap;
 pub mod rgb;
 
 use crate::geometry::TriangleMesh;
-use crate::spectrum::rgb2spec::{sigmoid_polynomial, RgbToSpectrumTable};
-use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum, N_WAVELENGTHS};
+use crate::spectrum::rgb2spec::{sigmoid_polynomial, sigmoid_polynomial4, RgbToSpectrumTable};
+use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};
 pub use bitmap::{Bitmap, BitmapError, FilterType, WrapMode};
-use glam::{Affine2, Vec2, Vec3};
+use glam::{Affine2, Vec2, Vec3, Vec4};
 pub use rgb::{RgbImage, RgbTexture};
 use std::sync::Arc;
 
@@ -99,9 +99,8 @@ impl Texel {
     /// The spectrum at the path's wavelengths.
     #[inline]
     pub fn sample(&self, wl: &SampledWavelengths) -> SampledSpectrum {
-        SampledSpectrum(std::array::from_fn::<f32, N_WAVELENGTHS, _>(|i| {
-            self.eval(wl.lambda[i])
-        }))
+        let s = sigmoid_polynomial4(self.coeffs, Vec4::from_array(wl.lambda));
+        SampledSpectrum((Vec4::splat(self.scale) * s).to_array())
     }
 }
 
@@ -410,6 +409,28 @@ mod tests {
         let bright = Texel::from_rgb([3.0, 3.0, 3.0]);
         assert!((bright.eval(550.0) - 3.0).abs() < 1e-2);
         assert!((bright.luminance - 3.0).abs() < 1e-5);
+    }
+
+    /// A texel's four-lane `sample` gives its `eval` bit for bit.
+    #[test]
+    fn texel_sample_matches_eval() {
+        let mut rng = crate::sampler::Pcg32::new(3, 9);
+        for rgb in [
+            [0.0; 3],
+            [1.0; 3],
+            [0.2, 0.5, 0.9],
+            [4.0, 0.5, 0.0],
+            [0.63, 0.065, 0.05],
+        ] {
+            let t = Texel::from_rgb(rgb);
+            for _ in 0..2000 {
+                let wl = SampledWavelengths::sample_visible(rng.uniform());
+                let s = t.sample(&wl);
+                for i in 0..4 {
+                    assert_eq!(s[i].to_bits(), t.eval(wl.lambda[i]).to_bits(), "{rgb:?}");
+                }
+            }
+        }
     }
 
     #[test]
