@@ -94,10 +94,18 @@ fn cell(lambda: f32) -> Option<(usize, f32)> {
 fn cells4(lambda: Vec4) -> ([usize; 4], Vec4, BVec4A) {
     let x = lambda - Vec4::splat(LAMBDA_MIN);
     let inside = x.cmpge(Vec4::ZERO) & x.cmple(Vec4::splat((N_SAMPLES - 1) as f32));
-    // `as usize` saturates (NaN → 0), so out-of-range lanes index the table safely and are
-    // masked out afterwards.
-    let i = x.to_array().map(|v| (v as usize).min(N_SAMPLES - 2));
-    let f = x - Vec4::from_array(i.map(|i| i as f32));
+    // Clamped (`max` maps NaN to 0) so that out-of-range lanes index the table safely; they are
+    // masked out afterwards. In range this is `cell`'s index, so `f` is `cell`'s fraction.
+    let i = x
+        .max(Vec4::ZERO)
+        .min(Vec4::splat((N_SAMPLES - 2) as f32))
+        .trunc();
+    let f = x - i;
+    // A whole number below 2²³ plus 2²³ holds the number in its mantissa bits: a cheaper
+    // conversion than the saturating `as usize`, lane by lane.
+    let i = (i + Vec4::splat(8_388_608.0))
+        .to_array()
+        .map(|v| ((v.to_bits() & 0x7f_ffff) as usize).min(N_SAMPLES - 2));
     (i, f, inside)
 }
 
@@ -128,7 +136,15 @@ pub fn xyz_bar(lambda: f32) -> [f32; 3] {
 #[inline]
 pub fn xyz_bar4(lambda: [f32; 4]) -> [Vec4; 4] {
     let t = tables();
-    lambda.map(|l| xyz_row(t, l))
+    let (i, f, inside) = cells4(Vec4::from_array(lambda));
+    let (f, inside) = (f.to_array(), inside.bitmask());
+    std::array::from_fn(|k| {
+        if inside & (1 << k) != 0 {
+            t.xyz[i[k]] * (1.0 - f[k]) + t.xyz[i[k] + 1] * f[k]
+        } else {
+            Vec4::ZERO
+        }
+    })
 }
 
 /// ȳ(λ) alone (photopic luminous efficiency), 0 outside 360–830 nm.

@@ -183,6 +183,15 @@ impl Texture {
     /// The texture's spectrum at the hit and the path's wavelengths.
     #[inline]
     pub fn sample(&self, ctx: &ShadingContext, wl: &SampledWavelengths) -> SampledSpectrum {
+        // The constant case inline at the BSDF; the others (larger, recursive) behind a call.
+        match self {
+            Texture::Constant(s) => s.sample(wl),
+            _ => self.sample_varying(ctx, wl),
+        }
+    }
+
+    /// [`Texture::sample`] of the textures that vary over the surface.
+    fn sample_varying(&self, ctx: &ShadingContext, wl: &SampledWavelengths) -> SampledSpectrum {
         match self {
             Texture::Constant(s) => s.sample(wl),
             Texture::Bitmap(b) => b.sample(ctx.uv, wl),
