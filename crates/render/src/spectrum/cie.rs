@@ -16,12 +16,18 @@ pub const LAMBDA_MAX: f32 = 830.0;
 pub const CIE_Y_INTEGRAL: f32 = 106.856895;
 
 const N_SAMPLES: usize = (LAMBDA_MAX - LAMBDA_MIN) as usize + 1;
+/// A mask that keeps every cell index (0..N_SAMPLES − 1) as it is; the tables are padded with
+/// zeros to `INDEX_MASK + 2` entries so that a masked index and its successor need no bounds
+/// check.
+const INDEX_MASK: usize = 511;
+const TABLE_LEN: usize = INDEX_MASK + 2;
+const _: () = assert!(N_SAMPLES - 2 <= INDEX_MASK);
 
 struct Tables {
     /// (x̄, ȳ, z̄, 0) per nm, interleaved so that one lookup interpolates all three.
-    xyz: [Vec4; N_SAMPLES],
+    xyz: [Vec4; TABLE_LEN],
     /// D65 divided by its luminance, so that it lands on the film as sRGB (1, 1, 1).
-    d65: [f32; N_SAMPLES],
+    d65: [f32; TABLE_LEN],
 }
 
 fn parse_csv(text: &str) -> Vec<Vec<f64>> {
@@ -40,8 +46,8 @@ fn tables() -> &'static Tables {
         let cmf = parse_csv(include_str!("../../data/cie1931_2deg_cmf_1nm.csv"));
         let d65 = parse_csv(include_str!("../../data/cie_d65_spd.csv"));
         let mut t = Tables {
-            xyz: [Vec4::ZERO; N_SAMPLES],
-            d65: [0.0; N_SAMPLES],
+            xyz: [Vec4::ZERO; TABLE_LEN],
+            d65: [0.0; TABLE_LEN],
         };
         for row in &cmf {
             let i = row[0] - LAMBDA_MIN as f64;
@@ -105,12 +111,12 @@ fn cells4(lambda: Vec4) -> ([usize; 4], Vec4, BVec4A) {
     // conversion than the saturating `as usize`, lane by lane.
     let i = (i + Vec4::splat(8_388_608.0))
         .to_array()
-        .map(|v| ((v.to_bits() & 0x7f_ffff) as usize).min(N_SAMPLES - 2));
+        .map(|v| v.to_bits() as usize & INDEX_MASK);
     (i, f, inside)
 }
 
 #[inline]
-fn lookup(table: &[f32; N_SAMPLES], lambda: f32) -> f32 {
+fn lookup(table: &[f32; TABLE_LEN], lambda: f32) -> f32 {
     match cell(lambda) {
         Some((i, f)) => table[i] * (1.0 - f) + table[i + 1] * f,
         None => 0.0,

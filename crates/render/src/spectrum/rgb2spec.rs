@@ -22,15 +22,18 @@ use std::sync::OnceLock;
 
 static SRGB_TABLE_BYTES: &[u8] = include_bytes!("../../data/srgb_rgb2spec.bin");
 
+/// |x| beyond which S(x) rounds to 0 or 1. At ±2⁶⁰ the sigmoid below is exactly 0 or 1
+/// (x² = 2¹²⁰ is exact, 1 + x² rounds to x², √ gives |x| back), so clamping the polynomial there
+/// maps ±∞ (the coefficients of black and white) to their limits without a branch and changes
+/// no finite value up to ±2⁶⁴, where x² would overflow.
+const SIGMOID_X_MAX: f32 = (1u64 << 60) as f32;
+
 /// The sigmoid S(x) = ½ + x / (2√(1+x²)) of the quadratic c₀λ² + c₁λ + c₂ (λ in nm).
 #[inline]
 pub fn sigmoid_polynomial(c: [f32; 3], lambda: f32) -> f32 {
     // JH19, eq. 8: the polynomial evaluated in Horner form.
     // Plain multiply-adds: without a target FMA unit `mul_add` becomes a slow library call.
-    let x = (c[0] * lambda + c[1]) * lambda + c[2];
-    if x.is_infinite() {
-        return if x > 0.0 { 1.0 } else { 0.0 };
-    }
+    let x = ((c[0] * lambda + c[1]) * lambda + c[2]).clamp(-SIGMOID_X_MAX, SIGMOID_X_MAX);
     // JH19, eq. 9: the algebraic sigmoid.
     0.5 + x / (2.0 * (1.0 + x * x).sqrt())
 }
@@ -41,11 +44,9 @@ pub fn sigmoid_polynomial(c: [f32; 3], lambda: f32) -> f32 {
 pub fn sigmoid_polynomial4(c: [f32; 3], lambda: Vec4) -> Vec4 {
     // JH19, eq. 8 (Horner) and eq. 9 (the algebraic sigmoid), as in `sigmoid_polynomial`.
     let x = (Vec4::splat(c[0]) * lambda + Vec4::splat(c[1])) * lambda + Vec4::splat(c[2]);
+    let x = Vec4::splat(SIGMOID_X_MAX).min(Vec4::splat(-SIGMOID_X_MAX).max(x));
     let root = Vec4::from_array((Vec4::ONE + x * x).to_array().map(f32::sqrt));
-    let s = Vec4::splat(0.5) + x / (Vec4::splat(2.0) * root);
-    // ±∞ (the coefficients of black and white) would give ∞/∞ = NaN: their limits 0 and 1.
-    let limit = Vec4::select(x.cmpgt(Vec4::ZERO), Vec4::ONE, Vec4::ZERO);
-    Vec4::select(x.abs().cmpeq(Vec4::INFINITY), limit, s)
+    Vec4::splat(0.5) + x / (Vec4::splat(2.0) * root)
 }
 
 /// Precomputed sigmoid-polynomial coefficients over the RGB cube of one colour space.
@@ -165,6 +166,16 @@ mod tests {
             0.0
         );
         assert!(sigmoid_polynomial([0.0, 1.0, -500.0], 700.0) > 0.99);
+        // Huge finite polynomials reach the limits too (x² would overflow past 2⁶⁴).
+        assert_eq!(sigmoid_polynomial([0.0, 0.0, 1e30], 500.0), 1.0);
+        assert_eq!(sigmoid_polynomial([0.0, 0.0, -1e30], 500.0), 0.0);
+        assert_eq!(sigmoid_polynomial([0.0, 0.0, 1e18], 500.0), 1.0);
+        let l = Vec4::new(400.0, 500.0, 600.0, 700.0);
+        assert_eq!(sigmoid_polynomial4([0.0, 0.0, f32::INFINITY], l), Vec4::ONE);
+        assert_eq!(
+            sigmoid_polynomial4([0.0, 0.0, f32::NEG_INFINITY], l),
+            Vec4::ZERO
+        );
     }
 
     #[test]

@@ -247,10 +247,7 @@ impl Spectrum {
         // in `eval`'s order, so the values are the same.
         let l = Vec4::from_array(wl.lambda);
         let v = match self {
-            Spectrum::Constant(v) => return SampledSpectrum::splat(*v),
-            Spectrum::Table(t) => return SampledSpectrum(t.eval4(wl.lambda)),
-            Spectrum::Blackbody { .. } => return SampledSpectrum(wl.lambda.map(|l| self.eval(l))),
-            Spectrum::D65 { scale } => Vec4::splat(*scale) * d65_4(l),
+            Spectrum::Constant(v) => Vec4::splat(*v),
             Spectrum::RgbAlbedo { coeffs } => sigmoid_polynomial4(*coeffs, l),
             Spectrum::RgbUnbounded { coeffs, scale } => {
                 Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l)
@@ -258,8 +255,20 @@ impl Spectrum {
             Spectrum::RgbIlluminant { coeffs, scale } => {
                 Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l) * d65_4(l)
             }
+            Spectrum::D65 { scale } => Vec4::splat(*scale) * d65_4(l),
+            Spectrum::Table(_) | Spectrum::Blackbody { .. } => return self.sample_tabulated(wl),
         };
         SampledSpectrum(v.to_array())
+    }
+
+    /// [`Self::sample`] of tables and black bodies: kept out of line so that the common
+    /// arms above stay small where they are inlined.
+    #[inline(never)]
+    fn sample_tabulated(&self, wl: &SampledWavelengths) -> SampledSpectrum {
+        match self {
+            Spectrum::Table(t) => SampledSpectrum(t.eval4(wl.lambda)),
+            _ => SampledSpectrum(wl.lambda.map(|l| self.eval(l))),
+        }
     }
 
     /// True when the spectrum is 0 everywhere it can be evaluated.
@@ -344,7 +353,9 @@ mod tests {
         for e in [LAMBDA_MIN, LAMBDA_MAX, 500.0].iter().chain(extra) {
             l.extend([e.next_down(), *e, e.next_up()]);
         }
-        l.extend([0.0, -1.0, 1e30, f32::INFINITY, f32::NEG_INFINITY]);
+        // Far outside too (not ±∞: 0·∞ makes a NaN whose propagation through min/max is the
+        // platform's; no wavelength is ever infinite).
+        l.extend([0.0, -1.0, 1e30, -1e30]);
         while l.len() % 4 != 0 {
             l.push(550.0);
         }
