@@ -35,6 +35,8 @@ pub enum SpectrumError {
 pub struct PiecewiseLinear {
     lambda: Vec<f32>,
     values: Vec<f32>,
+    /// (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of each interval: what [`Self::eval4`] reads of a lane, in one load.
+    cells: Vec<[f32; 4]>,
 }
 
 impl PiecewiseLinear {
@@ -51,7 +53,19 @@ impl PiecewiseLinear {
         if let Some(&v) = values.iter().chain(&lambda).find(|v| !v.is_finite()) {
             return Err(SpectrumError::NotFinite(v));
         }
-        Ok(Self { lambda, values })
+        Ok(Self::from_checked(lambda, values))
+    }
+    fn from_checked(lambda: Vec<f32>, values: Vec<f32>) -> Self {
+        let cells = lambda
+            .windows(2)
+            .zip(values.windows(2))
+            .map(|(l, v)| [l[0], l[1], v[0], v[1]])
+            .collect();
+        Self {
+            lambda,
+            values,
+            cells,
+        }
     }
     /// The wavelengths in nm.
     pub fn wavelengths(&self) -> &[f32] {
@@ -90,29 +104,24 @@ impl PiecewiseLinear {
         if n == 1 {
             return lambda.map(|l| self.eval(l));
         }
+        let l4 = Vec4::from_array(lambda);
+        // `eval`'s interval: partition_point(|l| l <= λ), the number of nodes ≤ λ, clamped.
         let i = if n <= COUNTING_SEARCH_MAX {
-            // partition_point(|l| l <= λ) is the number of table wavelengths ≤ λ.
-            let l4 = Vec4::from_array(lambda);
-            let mut count = [0usize; 4];
+            let mut count = Vec4::ZERO;
             for &t in &self.lambda {
-                let le = Vec4::splat(t).cmple(l4).bitmask();
-                for (k, c) in count.iter_mut().enumerate() {
-                    *c += (le >> k) as usize & 1;
-                }
+                count += Vec4::select(Vec4::splat(t).cmple(l4), Vec4::ONE, Vec4::ZERO);
             }
-            count.map(|c| c.clamp(1, n - 1) - 1)
+            let i = count.clamp(Vec4::ONE, Vec4::splat((n - 1) as f32)) - Vec4::ONE;
+            // A whole number below 2²³ plus 2²³ holds the number in its mantissa bits.
+            (i + Vec4::splat(8_388_608.0))
+                .to_array()
+                .map(|v| (v.to_bits() & 0x7f_ffff) as usize)
         } else {
             lambda.map(|l| self.lambda.partition_point(|&t| t <= l).clamp(1, n - 1) - 1)
         };
-        let l4 = Vec4::from_array(lambda);
-        let (l0, l1) = (
-            Vec4::from_array(i.map(|i| self.lambda[i])),
-            Vec4::from_array(i.map(|i| self.lambda[i + 1])),
-        );
-        let (v0, v1) = (
-            Vec4::from_array(i.map(|i| self.values[i])),
-            Vec4::from_array(i.map(|i| self.values[i + 1])),
-        );
+        // Lanes' cells as columns, transposed to rows (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of four lanes.
+        let c = glam::Mat4::from_cols_array_2d(&i.map(|i| self.cells[i])).transpose();
+        let (l0, l1, v0, v1) = (c.x_axis, c.y_axis, c.z_axis, c.w_axis);
         let t = (l4 - l0) / (l1 - l0);
         let v = v0 * (Vec4::ONE - t) + v1 * t;
         let outside =
@@ -316,10 +325,7 @@ impl Spectrum {
             Spectrum::Constant(v) => Spectrum::Constant(v * k),
             Spectrum::Table(t) => {
                 let values = t.values.iter().map(|v| v * k).collect();
-                Spectrum::Table(PiecewiseLinear {
-                    lambda: t.lambda,
-                    values,
-                })
+                Spectrum::Table(PiecewiseLinear::from_checked(t.lambda, values))
             }
             Spectrum::Blackbody { temperature, scale } => Spectrum::Blackbody {
                 temperature,
