@@ -362,7 +362,7 @@ mod tests {
         // Far outside too (not ±∞: 0·∞ makes a NaN whose propagation through min/max is the
         // platform's; no wavelength is ever infinite).
         l.extend([0.0, -1.0, 1e30, -1e30]);
-        while l.len() % 4 != 0 {
+        while !l.len().is_multiple_of(4) {
             l.push(550.0);
         }
         l
