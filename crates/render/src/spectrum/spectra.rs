@@ -1,8 +1,13 @@
 //! Spectral distributions: functions of wavelength that materials and lights are made of.
 
-use super::cie::{d65, LAMBDA_MAX, LAMBDA_MIN};
-use super::rgb2spec::{sigmoid_polynomial, RgbToSpectrumTable};
-use super::sampled::{SampledSpectrum, SampledWavelengths, N_WAVELENGTHS};
+use super::cie::{d65, d65_4, LAMBDA_MAX, LAMBDA_MIN};
+use super::rgb2spec::{sigmoid_polynomial, sigmoid_polynomial4, RgbToSpectrumTable};
+use super::sampled::{SampledSpectrum, SampledWavelengths};
+use glam::Vec4;
+
+/// Tables up to this many entries are searched by counting, all four lanes at once; longer
+/// ones by bisection lane by lane.
+const COUNTING_SEARCH_MAX: usize = 16;
 
 /// Why a spectrum could not be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -30,6 +35,8 @@ pub enum SpectrumError {
 pub struct PiecewiseLinear {
     lambda: Vec<f32>,
     values: Vec<f32>,
+    /// (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of each interval: what [`Self::eval4`] reads of a lane, in one load.
+    cells: Vec<[f32; 4]>,
 }
 
 impl PiecewiseLinear {
@@ -46,7 +53,19 @@ impl PiecewiseLinear {
         if let Some(&v) = values.iter().chain(&lambda).find(|v| !v.is_finite()) {
             return Err(SpectrumError::NotFinite(v));
         }
-        Ok(Self { lambda, values })
+        Ok(Self::from_checked(lambda, values))
+    }
+    fn from_checked(lambda: Vec<f32>, values: Vec<f32>) -> Self {
+        let cells = lambda
+            .windows(2)
+            .zip(values.windows(2))
+            .map(|(l, v)| [l[0], l[1], v[0], v[1]])
+            .collect();
+        Self {
+            lambda,
+            values,
+            cells,
+        }
     }
     /// The wavelengths in nm.
     pub fn wavelengths(&self) -> &[f32] {
@@ -77,6 +96,37 @@ impl PiecewiseLinear {
             - 1;
         let t = (lambda - self.lambda[i]) / (self.lambda[i + 1] - self.lambda[i]);
         self.values[i] * (1.0 - t) + self.values[i + 1] * t
+    }
+    /// [`Self::eval`] at four wavelengths (nm), with the same values.
+    #[inline]
+    pub fn eval4(&self, lambda: [f32; 4]) -> [f32; 4] {
+        let n = self.lambda.len();
+        if n == 1 {
+            return lambda.map(|l| self.eval(l));
+        }
+        let l4 = Vec4::from_array(lambda);
+        // `eval`'s interval: partition_point(|l| l <= λ), the number of nodes ≤ λ, clamped.
+        let i = if n <= COUNTING_SEARCH_MAX {
+            let mut count = Vec4::ZERO;
+            for &t in &self.lambda {
+                count += Vec4::select(Vec4::splat(t).cmple(l4), Vec4::ONE, Vec4::ZERO);
+            }
+            let i = count.clamp(Vec4::ONE, Vec4::splat((n - 1) as f32)) - Vec4::ONE;
+            // A whole number below 2²³ plus 2²³ holds the number in its mantissa bits.
+            (i + Vec4::splat(8_388_608.0))
+                .to_array()
+                .map(|v| (v.to_bits() & 0x7f_ffff) as usize)
+        } else {
+            lambda.map(|l| self.lambda.partition_point(|&t| t <= l).clamp(1, n - 1) - 1)
+        };
+        // Lanes' cells as columns, transposed to rows (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of four lanes.
+        let c = glam::Mat4::from_cols_array_2d(&i.map(|i| self.cells[i])).transpose();
+        let (l0, l1, v0, v1) = (c.x_axis, c.y_axis, c.z_axis, c.w_axis);
+        let t = (l4 - l0) / (l1 - l0);
+        let v = v0 * (Vec4::ONE - t) + v1 * t;
+        let outside =
+            l4.cmplt(Vec4::splat(self.lambda[0])) | l4.cmpgt(Vec4::splat(self.lambda[n - 1]));
+        Vec4::select(outside, Vec4::ZERO, v).to_array()
     }
     /// Largest value in the table.
     pub fn max_value(&self) -> f32 {
@@ -202,11 +252,31 @@ impl Spectrum {
     /// Values at the wavelengths of a path.
     #[inline]
     pub fn sample(&self, wl: &SampledWavelengths) -> SampledSpectrum {
+        // One match, then the four wavelengths together; each arm performs `eval`'s operations
+        // in `eval`'s order, so the values are the same.
+        let l = Vec4::from_array(wl.lambda);
+        let v = match self {
+            Spectrum::Constant(v) => Vec4::splat(*v),
+            Spectrum::RgbAlbedo { coeffs } => sigmoid_polynomial4(*coeffs, l),
+            Spectrum::RgbUnbounded { coeffs, scale } => {
+                Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l)
+            }
+            Spectrum::RgbIlluminant { coeffs, scale } => {
+                Vec4::splat(*scale) * sigmoid_polynomial4(*coeffs, l) * d65_4(l)
+            }
+            Spectrum::D65 { scale } => Vec4::splat(*scale) * d65_4(l),
+            Spectrum::Table(_) | Spectrum::Blackbody { .. } => return self.sample_tabulated(wl),
+        };
+        SampledSpectrum(v.to_array())
+    }
+
+    /// [`Self::sample`] of tables and black bodies: kept out of line so that the common
+    /// arms above stay small where they are inlined.
+    #[inline(never)]
+    fn sample_tabulated(&self, wl: &SampledWavelengths) -> SampledSpectrum {
         match self {
-            Spectrum::Constant(v) => SampledSpectrum::splat(*v),
-            _ => SampledSpectrum(std::array::from_fn::<f32, N_WAVELENGTHS, _>(|i| {
-                self.eval(wl.lambda[i])
-            })),
+            Spectrum::Table(t) => SampledSpectrum(t.eval4(wl.lambda)),
+            _ => SampledSpectrum(wl.lambda.map(|l| self.eval(l))),
         }
     }
 
@@ -255,10 +325,7 @@ impl Spectrum {
             Spectrum::Constant(v) => Spectrum::Constant(v * k),
             Spectrum::Table(t) => {
                 let values = t.values.iter().map(|v| v * k).collect();
-                Spectrum::Table(PiecewiseLinear {
-                    lambda: t.lambda,
-                    values,
-                })
+                Spectrum::Table(PiecewiseLinear::from_checked(t.lambda, values))
             }
             Spectrum::Blackbody { temperature, scale } => Spectrum::Blackbody {
                 temperature,
@@ -283,6 +350,87 @@ mod tests {
     use super::super::cie::spectrum_to_xyz;
     use super::super::color::xyz_to_linear_srgb;
     use super::*;
+
+    /// Wavelengths (nm) to compare `sample` with `eval` at: random ones over and beyond the
+    /// visible range, the range's bounds and their float neighbours, and `extra` (table nodes).
+    fn test_wavelengths(extra: &[f32]) -> Vec<f32> {
+        let mut rng = crate::sampler::Pcg32::new(7, 3);
+        let mut l: Vec<f32> = (0..4000).map(|_| 300.0 + 600.0 * rng.uniform()).collect();
+        for e in [LAMBDA_MIN, LAMBDA_MAX, 500.0].iter().chain(extra) {
+            l.extend([e.next_down(), *e, e.next_up()]);
+        }
+        // Far outside too (not ±∞: 0·∞ makes a NaN whose propagation through min/max is the
+        // platform's; no wavelength is ever infinite).
+        l.extend([0.0, -1.0, 1e30, -1e30]);
+        while !l.len().is_multiple_of(4) {
+            l.push(550.0);
+        }
+        l
+    }
+
+    /// `sample` (four lanes at once) gives `eval`'s values bit for bit, for every variant.
+    #[test]
+    fn sample_matches_eval_bit_for_bit() {
+        let irregular: Vec<f32> = (0..40)
+            .map(|i| 350.0 + 12.5 * i as f32 + (i % 3) as f32)
+            .collect();
+        let irregular_values: Vec<f32> = (0..40).map(|i| ((i * 7) % 11) as f32 * 0.1).collect();
+        let mut spectra = vec![
+            Spectrum::Constant(0.3),
+            Spectrum::Table(PiecewiseLinear::new(vec![550.0], vec![2.0]).unwrap()),
+            Spectrum::Table(PiecewiseLinear::new(vec![400.0, 700.0], vec![0.5, 1.5]).unwrap()),
+            Spectrum::Table(
+                PiecewiseLinear::new(
+                    vec![360.0, 450.0, 520.0, 600.0, 700.0, 830.0],
+                    vec![0.3, 0.35, 0.6, 0.8, 0.75, 0.7],
+                )
+                .unwrap(),
+            ),
+            Spectrum::Table(PiecewiseLinear::new(irregular, irregular_values).unwrap()),
+            Spectrum::Blackbody {
+                temperature: 3200.0,
+                scale: 1e-4,
+            },
+            Spectrum::D65 { scale: 2.5 },
+        ];
+        for rgb in [
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [0.5, 0.5, 0.5],
+            [0.725, 0.71, 0.68],
+            [0.63, 0.065, 0.05],
+            [0.14, 0.45, 0.091],
+            [0.0, 0.0, 1.0],
+        ] {
+            spectra.push(Spectrum::rgb_albedo(rgb).unwrap());
+            spectra.push(Spectrum::rgb_unbounded(rgb.map(|v| 3.0 * v)).unwrap());
+            spectra.push(Spectrum::rgb_illuminant(rgb.map(|v| 17.0 * v)).unwrap());
+        }
+        for s in &spectra {
+            let nodes = match s {
+                Spectrum::Table(t) => t.wavelengths().to_vec(),
+                _ => vec![],
+            };
+            let l = test_wavelengths(&nodes);
+            for c in l.chunks_exact(4) {
+                let wl = SampledWavelengths {
+                    lambda: [c[0], c[1], c[2], c[3]],
+                    pdf: [1.0; 4],
+                };
+                let got = s.sample(&wl);
+                for k in 0..4 {
+                    let want = s.eval(c[k]);
+                    assert_eq!(
+                        got[k].to_bits(),
+                        want.to_bits(),
+                        "{s:?} at {} nm: sample {} eval {want}",
+                        c[k],
+                        got[k]
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn table_is_zero_outside_and_linear_inside() {
