@@ -366,7 +366,7 @@ impl Scene {
     }
 
     /// Closest hit along `ray` within (0, ray.t_max).
-    #[inline]
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         self.accel.intersect(self, ray.o, ray.d, ray.t_max)
     }
