@@ -12,7 +12,7 @@
 
 use crate::bsdf::{Bsdf, ShadedBsdf, TransportMode};
 use crate::geometry::Ray;
-use crate::medium::{Medium, PhaseFunction};
+use crate::medium::{homogeneous_t_maj, MajorantEvent, Medium, PhaseFunction};
 use crate::nested::InteriorList;
 use crate::sampler::{hash, Pcg32, Sampler};
 use crate::scene::{Scene, SurfaceInteraction};
@@ -56,6 +56,37 @@ fn mis_average(r: SampledSpectrum, wl: &SampledWavelengths) -> f32 {
     }
 }
 
+/// The coefficients (σa, σs) of the homogeneous medium a path was last in, at the path's
+/// wavelengths: a path's λ are fixed, so they are evaluated once per medium and path rather
+/// than at every segment and shadow ray.
+#[derive(Clone, Copy, Default)]
+struct CoefficientCache {
+    slot: Option<(u32, SampledSpectrum, SampledSpectrum)>,
+}
+
+impl CoefficientCache {
+    /// (σa, σs) of medium `m` when it is homogeneous.
+    #[inline]
+    fn homogeneous(
+        &mut self,
+        scene: &Scene,
+        m: u32,
+        wl: &SampledWavelengths,
+    ) -> Option<(SampledSpectrum, SampledSpectrum)> {
+        if let Some((cached, sa, ss)) = self.slot {
+            if cached == m {
+                return Some((sa, ss));
+            }
+        }
+        let Medium::Homogeneous(h) = &scene.media[m as usize] else {
+            return None;
+        };
+        let (sa, ss) = h.coefficients.sample(wl);
+        self.slot = Some((m, sa, ss));
+        Some((sa, ss))
+    }
+}
+
 /// What scatters light at a path vertex towards the next one.
 #[derive(Clone, Copy)]
 enum Scatterer<'a> {
@@ -92,6 +123,7 @@ fn transmittance(
     mut interior: InteriorList,
     wl: &SampledWavelengths,
     rng: &mut Pcg32,
+    cache: &mut CoefficientCache,
 ) -> Option<(SampledSpectrum, SampledSpectrum, SampledSpectrum)> {
     let mut t_ray = SampledSpectrum::one();
     let mut r_u = SampledSpectrum::one();
@@ -119,10 +151,9 @@ fn transmittance(
         };
         if let Some(m) = medium {
             let t_end = hit.as_ref().map_or(ray.t_max, |h| h.t);
-            if let Medium::Homogeneous(h) = &scene.media[m as usize] {
+            if let Some((sa, ss)) = cache.homogeneous(scene, m, wl) {
                 // Exact transmittance: the expected value of ratio tracking against σt (which
                 // degenerates to a 0/1 estimate there), with the same density ratios T(λ)/T(λ₀).
-                let (sa, ss) = h.coefficients.sample(wl);
                 let d = t_end * ray.d.length();
                 let tr = (sa + ss).map(|s| if s > 0.0 { (-s * d).exp() } else { 1.0 });
                 let t0 = tr.0[0];
@@ -209,6 +240,13 @@ fn cross(
     }
 }
 
+/// The scattering function towards a sampled light: a surface's already evaluated (f, pdf), or
+/// a phase function still to be evaluated for the direction `wo` to the previous vertex.
+enum Lobe<'a> {
+    Evaluated(SampledSpectrum, SampledSpectrum),
+    Phase(&'a PhaseFunction, Vec3),
+}
+
 /// Next-event estimation from a surface or medium vertex: β·f·T·L / avg(r_l + r_u), where
 /// `r_p` are the path's rescaled unidirectional densities.
 #[allow(clippy::too_many_arguments)]
@@ -222,6 +260,7 @@ fn sample_ld(
     rng: &mut Pcg32,
     beta: SampledSpectrum,
     r_p: SampledSpectrum,
+    cache: &mut CoefficientCache,
 ) -> SampledSpectrum {
     let u_light = sampler.next_1d();
     let u_pos = sampler.next_2d();
@@ -235,7 +274,9 @@ fn sample_ld(
     if !(ls.pdf > 0.0) || ls.value.is_black() {
         return SampledSpectrum::zero();
     }
-    let (f_hat, scatter_pdf, ray, shadow_medium, shadow_interior) = match scatterer {
+    // The surface's f is evaluated before the shadow ray (which a black f saves); the phase
+    // function's after it, as inside a medium bounded by a dielectric the ray is mostly blocked.
+    let (f_surface, ray, shadow_medium, shadow_interior) = match scatterer {
         Scatterer::Surface { bsdf, si, wo_local } => {
             let wi = si.frame.to_local(ls.wi);
             let f = bsdf.eval(wo_local, wi, wl, TransportMode::Radiance);
@@ -249,27 +290,20 @@ fn sample_ld(
             let crossed = crossed && (si.sp.n.dot(ls.wi) > 0.0) != (si.sp.n.dot(wo_world) > 0.0);
             let m = cross(scene, si.shape, si.sp.n, ls.wi, crossed, medium, &mut list);
             (
-                f,
-                SampledSpectrum::splat(pdf),
+                Lobe::Evaluated(f, SampledSpectrum::splat(pdf)),
                 si.spawn_ray_to(ls.wi, ls.dist),
                 m,
                 list,
             )
         }
         Scatterer::Medium { phase, p, wo } => {
-            let f = phase.eval(wo, ls.wi, wl);
-            if f.is_black() {
-                return SampledSpectrum::zero();
-            }
             let t_max = if ls.dist.is_finite() {
                 ls.dist * (1.0 - 1e-4)
             } else {
                 f32::INFINITY
             };
-            // The phase function's density differs per wavelength for tabulated tables.
             (
-                f,
-                f,
+                Lobe::Phase(phase, wo),
                 Ray {
                     o: p,
                     d: ls.wi,
@@ -281,9 +315,20 @@ fn sample_ld(
         }
     };
     let Some((t_ray, r_u, r_l)) =
-        transmittance(scene, ray, shadow_medium, shadow_interior, wl, rng)
+        transmittance(scene, ray, shadow_medium, shadow_interior, wl, rng, cache)
     else {
         return SampledSpectrum::zero();
+    };
+    let (f_hat, scatter_pdf) = match f_surface {
+        Lobe::Evaluated(f, pdf) => (f, pdf),
+        Lobe::Phase(phase, wo) => {
+            let f = phase.eval(wo, ls.wi, wl);
+            if f.is_black() {
+                return SampledSpectrum::zero();
+            }
+            // The phase function's density differs per wavelength for tabulated tables.
+            (f, f)
+        }
     };
     let r_l = r_l * r_p * ls.pdf;
     let contribution = beta * f_hat * t_ray * ls.value;
@@ -313,6 +358,7 @@ pub(super) fn li(
     let mut medium = scene.camera_medium;
     let mut interior = InteriorList::default();
     let mut prev_p = ray.o;
+    let mut cache = CoefficientCache::default();
     loop {
         let hit = scene.intersect(&ray);
         if let Some(m) = medium {
@@ -327,7 +373,8 @@ pub(super) fn li(
             let mut terminated = false;
             let mut next_ray = ray;
             let med = &scene.media[m as usize];
-            let t_maj = med.sample_t_maj(&ray, t_max, u, &mut rng, &wl_now, |ev, rng| {
+            let homogeneous = cache.homogeneous(scene, m, &wl_now);
+            let on_event = |ev: &MajorantEvent, rng: &mut Pcg32| {
                 let sm0 = ev.sigma_maj.0[0];
                 let sigma_t = ev.sigma_a + ev.sigma_s;
                 // A real collision (absorption or scattering) or a null one, chosen with the
@@ -363,6 +410,7 @@ pub(super) fn li(
                             rng,
                             beta,
                             r_u,
+                            &mut cache,
                         );
                     }
                     let u_phase = sampler.next_2d();
@@ -390,7 +438,11 @@ pub(super) fn li(
                     beta = SampledSpectrum::zero();
                 }
                 !beta.is_black() && !r_u.is_black()
-            });
+            };
+            let t_maj = match homogeneous {
+                Some(c) => homogeneous_t_maj(c, &ray, t_max, u, &mut rng, on_event),
+                None => med.sample_t_maj(&ray, t_max, u, &mut rng, &wl_now, on_event),
+            };
             if terminated || beta.is_black() || r_u.is_black() || !beta.is_finite() {
                 return l;
             }
@@ -482,6 +534,7 @@ pub(super) fn li(
                 &mut rng,
                 beta,
                 r_u,
+                &mut cache,
             );
         }
         let u_lobe = sampler.next_1d();

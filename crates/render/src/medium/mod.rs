@@ -153,6 +153,12 @@ impl Medium {
         wl: &SampledWavelengths,
         mut callback: impl FnMut(&MajorantEvent, &mut Pcg32) -> bool,
     ) -> SampledSpectrum {
+        let g = match self {
+            Medium::Homogeneous(h) => {
+                return homogeneous_t_maj(h.coefficients.sample(wl), ray, t_max, u, rng, callback)
+            }
+            Medium::Grid(g) => g,
+        };
         let len = ray.d.length();
         if !(len > 0.0) {
             return SampledSpectrum::one();
@@ -169,11 +175,6 @@ impl Medium {
             t_max,
         };
         let mut t_maj = SampledSpectrum::one();
-        // Constant coefficients are evaluated once, not at every collision.
-        let fixed = match self {
-            Medium::Homogeneous(h) => Some(h.coefficients.sample(wl)),
-            Medium::Grid(_) => None,
-        };
         let mut run = |seg: MajorantSegment, t_maj: &mut SampledSpectrum| -> bool {
             let sm = seg.sigma_maj;
             if sm.0[0] <= 0.0 {
@@ -191,10 +192,7 @@ impl Medium {
                 t += dt;
                 *t_maj *= (-sm * dt).exp();
                 let p = unit.o + unit.d * t;
-                let (sigma_a, sigma_s) = match fixed {
-                    Some(c) => c,
-                    None => self.coefficients_at(p, wl),
-                };
+                let (sigma_a, sigma_s) = g.coefficients_at(p, wl);
                 let ev = MajorantEvent {
                     p,
                     t: t / len,
@@ -209,33 +207,70 @@ impl Medium {
                 *t_maj = SampledSpectrum::one();
             }
         };
-        match self {
-            Medium::Homogeneous(_) => {
-                let (sa, ss) = fixed.unwrap_or_default();
-                let seg = MajorantSegment {
-                    t_min: 0.0,
-                    t_max,
-                    sigma_maj: sa + ss,
-                };
-                if !run(seg, &mut t_maj) {
-                    return SampledSpectrum::one();
-                }
+        let mut stopped = false;
+        g.for_each_segment(&unit, wl, |seg| {
+            if run(seg, &mut t_maj) {
+                true
+            } else {
+                stopped = true;
+                false
             }
-            Medium::Grid(g) => {
-                let mut stopped = false;
-                g.for_each_segment(&unit, wl, |seg| {
-                    if run(seg, &mut t_maj) {
-                        true
-                    } else {
-                        stopped = true;
-                        false
-                    }
-                });
-                if stopped {
-                    return SampledSpectrum::one();
-                }
-            }
+        });
+        if stopped {
+            return SampledSpectrum::one();
         }
         t_maj
+    }
+}
+
+/// [`Medium::sample_t_maj`] for a homogeneous medium whose (σa, σs) at the path's wavelengths
+/// are `coefficients` (per scene unit): the majorant is σt itself, so this is delta tracking
+/// with analytic free-flight distances. Callers that track many segments through the same
+/// medium evaluate the coefficients once per path rather than once per segment.
+#[inline(always)]
+pub fn homogeneous_t_maj(
+    coefficients: (SampledSpectrum, SampledSpectrum),
+    ray: &Ray,
+    t_max: f32,
+    mut u: f32,
+    rng: &mut Pcg32,
+    mut callback: impl FnMut(&MajorantEvent, &mut Pcg32) -> bool,
+) -> SampledSpectrum {
+    let len = ray.d.length();
+    if !(len > 0.0) {
+        return SampledSpectrum::one();
+    }
+    // Distances along a unit direction, so that coefficients are per scene unit.
+    let t_max = if t_max.is_finite() {
+        (t_max * len).min(T_FAR)
+    } else {
+        T_FAR
+    };
+    let d = ray.d / len;
+    let (sigma_a, sigma_s) = coefficients;
+    let sm = sigma_a + sigma_s;
+    if sm.0[0] <= 0.0 {
+        return (-sm * t_max).exp();
+    }
+    let mut t = 0.0f32;
+    loop {
+        // Free-flight distance with the hero's σt (pbrt-v4 eq. 14.2 inverted: t = −ln(1−u)/σ).
+        let dt = -(1.0 - u).max(f32::MIN_POSITIVE).ln() / sm.0[0];
+        u = rng.uniform();
+        if t + dt >= t_max {
+            return (-sm * (t_max - t)).exp();
+        }
+        t += dt;
+        let ev = MajorantEvent {
+            p: ray.o + d * t,
+            t: t / len,
+            sigma_a,
+            sigma_s,
+            sigma_maj: sm,
+            t_maj: (-sm * dt).exp(),
+        };
+        if !callback(&ev, rng) {
+            return SampledSpectrum::one();
+        }
     }
 }
