@@ -115,7 +115,9 @@ fn segment_rng(u: f32, ray: &Ray) -> Pcg32 {
 }
 
 /// Transmittance along a shadow ray through media and index-matched (`null`) surfaces, by
-/// ratio tracking, with its rescaled densities: (T, r_u, r_l), or None when blocked.
+/// ratio tracking, with its rescaled densities: (T, r_u, r_l), or None when blocked. Inlined
+/// into its one caller: the large returned Option otherwise makes a round trip through memory.
+#[inline(always)]
 fn transmittance(
     scene: &Scene,
     mut ray: Ray,
