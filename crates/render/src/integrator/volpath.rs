@@ -12,7 +12,7 @@
 
 use crate::bsdf::{Bsdf, ShadedBsdf, TransportMode};
 use crate::geometry::Ray;
-use crate::medium::{homogeneous_t_maj, MajorantEvent, Medium, PhaseFunction};
+use crate::medium::{fastexp, homogeneous_t_maj, MajorantEvent, Medium, PhaseFunction};
 use crate::nested::InteriorList;
 use crate::sampler::{hash, Pcg32, Sampler};
 use crate::scene::{Scene, SurfaceInteraction};
@@ -157,7 +157,7 @@ fn transmittance(
                 // Exact transmittance: the expected value of ratio tracking against σt (which
                 // degenerates to a 0/1 estimate there), with the same density ratios T(λ)/T(λ₀).
                 let d = t_end * ray.d.length();
-                let tr = (sa + ss).map(|s| if s > 0.0 { (-s * d).exp() } else { 1.0 });
+                let tr = fastexp::exp((sa + ss).map(|s| if s > 0.0 { -s * d } else { 0.0 }));
                 let t0 = tr.0[0];
                 if !(t0 > 0.0) {
                     return None;

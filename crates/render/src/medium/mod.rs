@@ -2,6 +2,7 @@
 //! of the radiative transfer equation, and free-flight sampling against a majorant for the
 //! null-scattering path integral (Novák et al. 2014; Miller et al. 2019; pbrt-v4 §14.2).
 
+pub mod fastexp;
 pub mod grid;
 pub mod phase;
 
@@ -178,7 +179,7 @@ impl Medium {
         let mut run = |seg: MajorantSegment, t_maj: &mut SampledSpectrum| -> bool {
             let sm = seg.sigma_maj;
             if sm.0[0] <= 0.0 {
-                *t_maj *= (-sm * (seg.t_max - seg.t_min)).exp();
+                *t_maj *= fastexp::exp(-sm * (seg.t_max - seg.t_min));
                 return true;
             }
             let mut t = seg.t_min;
@@ -186,11 +187,11 @@ impl Medium {
                 let dt = -(1.0 - u).max(f32::MIN_POSITIVE).ln() / sm.0[0];
                 u = rng.uniform();
                 if t + dt >= seg.t_max {
-                    *t_maj *= (-sm * (seg.t_max - t)).exp();
+                    *t_maj *= fastexp::exp(-sm * (seg.t_max - t));
                     return true;
                 }
                 t += dt;
-                *t_maj *= (-sm * dt).exp();
+                *t_maj *= fastexp::exp(-sm * dt);
                 let p = unit.o + unit.d * t;
                 let (sigma_a, sigma_s) = g.coefficients_at(p, wl);
                 let ev = MajorantEvent {
@@ -250,7 +251,7 @@ pub fn homogeneous_t_maj(
     let (sigma_a, sigma_s) = coefficients;
     let sm = sigma_a + sigma_s;
     if sm.0[0] <= 0.0 {
-        return (-sm * t_max).exp();
+        return fastexp::exp(-sm * t_max);
     }
     let mut t = 0.0f32;
     loop {
@@ -258,7 +259,7 @@ pub fn homogeneous_t_maj(
         let dt = -(1.0 - u).max(f32::MIN_POSITIVE).ln() / sm.0[0];
         u = rng.uniform();
         if t + dt >= t_max {
-            return (-sm * (t_max - t)).exp();
+            return fastexp::exp(-sm * (t_max - t));
         }
         t += dt;
         let ev = MajorantEvent {
@@ -267,7 +268,7 @@ pub fn homogeneous_t_maj(
             sigma_a,
             sigma_s,
             sigma_maj: sm,
-            t_maj: (-sm * dt).exp(),
+            t_maj: fastexp::exp(-sm * dt),
         };
         if !callback(&ev, rng) {
             return SampledSpectrum::one();
