@@ -160,21 +160,10 @@ impl Medium {
             }
             Medium::Grid(g) => g,
         };
-        let len = ray.d.length();
-        if !(len > 0.0) {
+        let Some((d, len, t_max)) = unit_span(ray, t_max) else {
             return SampledSpectrum::one();
-        }
-        // Work with a unit direction so that coefficients are per scene unit.
-        let t_max = if t_max.is_finite() {
-            (t_max * len).min(T_FAR)
-        } else {
-            T_FAR
         };
-        let unit = Ray {
-            o: ray.o,
-            d: ray.d / len,
-            t_max,
-        };
+        let unit = Ray { o: ray.o, d, t_max };
         let mut t_maj = SampledSpectrum::one();
         let mut run = |seg: MajorantSegment, t_maj: &mut SampledSpectrum| -> bool {
             let sm = seg.sigma_maj;
@@ -224,6 +213,23 @@ impl Medium {
     }
 }
 
+/// The unit direction, the length of `ray.d`, and `t_max` (in units of `ray.d`) as a distance
+/// along the unit direction (capped at [`T_FAR`]): tracking works with unit directions so that
+/// coefficients are per scene unit. `None` when `ray.d` has zero (or NaN) length.
+#[inline(always)]
+fn unit_span(ray: &Ray, t_max: f32) -> Option<(Vec3, f32, f32)> {
+    let len = ray.d.length();
+    if !(len > 0.0) {
+        return None;
+    }
+    let t_max = if t_max.is_finite() {
+        (t_max * len).min(T_FAR)
+    } else {
+        T_FAR
+    };
+    Some((ray.d / len, len, t_max))
+}
+
 /// [`Medium::sample_t_maj`] for a homogeneous medium whose (σa, σs) at the path's wavelengths
 /// are `coefficients` (per scene unit): the majorant is σt itself, so this is delta tracking
 /// with analytic free-flight distances. Callers that track many segments through the same
@@ -237,17 +243,9 @@ pub fn homogeneous_t_maj(
     rng: &mut Pcg32,
     mut callback: impl FnMut(&MajorantEvent, &mut Pcg32) -> bool,
 ) -> SampledSpectrum {
-    let len = ray.d.length();
-    if !(len > 0.0) {
+    let Some((d, len, t_max)) = unit_span(ray, t_max) else {
         return SampledSpectrum::one();
-    }
-    // Distances along a unit direction, so that coefficients are per scene unit.
-    let t_max = if t_max.is_finite() {
-        (t_max * len).min(T_FAR)
-    } else {
-        T_FAR
     };
-    let d = ray.d / len;
     let (sigma_a, sigma_s) = coefficients;
     let sm = sigma_a + sigma_s;
     if sm.0[0] <= 0.0 {
