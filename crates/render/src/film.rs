@@ -4,6 +4,7 @@
 //! the filter radius, weighted by the filter, and a pixel's value is Σ w·L / Σ w. Blocks are
 //! merged in a fixed order, so the image does not depend on how tiles were scheduled.
 
+use crate::fastexp::exp_f32;
 use glam::{UVec2, Vec2, Vec4};
 use std::path::Path;
 
@@ -72,33 +73,6 @@ fn lanczos_weight(x: f32, lobes: u32) -> f32 {
     }
 }
 
-/// e^x in f32 for x in [−87, 88] (clamped there), within 1 ulp of the exact value: it is
-/// written with plain arithmetic so that a row of filter weights vectorises, where libm's `expf`
-/// is a call per weight (ten per sample for the 5×5 Gaussian footprint, ~5 % of a render).
-#[inline(always)]
-fn exp_f32(x: f32) -> f32 {
-    // 1.5·2²³: adding it rounds to an integer, held in the low mantissa bits.
-    const ROUND: f32 = 12_582_912.0;
-    // ln 2 in two parts (Cody & Waite 1980): n·LN2_HI is exact for |n| < 2¹⁵.
-    const LN2_HI: f32 = 0.693_359_375;
-    const LN2_LO: f32 = -2.121_944_4e-4;
-    let x = x.clamp(-87.0, 88.0);
-    // e^x = 2ⁿ·eʳ with n = round(x / ln 2) and |r| ≤ ln 2 / 2.
-    let j = x * std::f32::consts::LOG2_E + ROUND;
-    let n = j - ROUND;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
-    // Taylor series of eʳ to r⁷: the remainder is below 0.35⁸/8! ≈ 6e-9 relative.
-    let poly = 1.0
-        + r * (1.0
-            + r * (0.5
-                + r * (1.0 / 6.0
-                    + r * (1.0 / 24.0
-                        + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
-    let exponent = j.to_bits() as i32 - ROUND.to_bits() as i32;
-    poly * f32::from_bits(((exponent + 127) << 23) as u32)
-}
-
-/// The Gaussian filter at `x` for the constants α = −1/(2σ²) and `bias` = e^{α(4σ)²}.
 #[inline(always)]
 fn gaussian_weight(x: f32, alpha: f32, bias: f32) -> f32 {
     (exp_f32(alpha * x * x) - bias).max(0.0)
@@ -598,22 +572,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    /// `exp_f32` against the exact exponential over its whole range: within 1 ulp (measured
-    /// 9.7e-8 relative).
-    #[test]
-    fn exp_f32_is_within_1_ulp() {
-        let mut max_rel = 0f64;
-        let n = 1_000_000;
-        for k in 0..=n {
-            let x = (-87.0 + 175.0 * k as f64 / n as f64) as f32;
-            let exact = (x as f64).exp();
-            max_rel = max_rel.max((exp_f32(x) as f64 - exact).abs() / exact);
-        }
-        assert!(max_rel < f32::EPSILON as f64, "{max_rel:e}");
-        assert_eq!(exp_f32(0.0), 1.0);
-        println!("exp_f32: max relative error {max_rel:.3e}");
     }
 
     /// The Gaussian against its definition in f64 with the exact exponential, densely over

@@ -6,6 +6,7 @@
 
 pub mod bsdf;
 pub mod camera;
+pub mod fastexp;
 pub mod film;
 pub mod geometry;
 pub mod integrator;

@@ -11,8 +11,9 @@
 //! (pbrt-v4 §14.3.3).
 
 use crate::bsdf::{Bsdf, ShadedBsdf, TransportMode};
+use crate::fastexp;
 use crate::geometry::Ray;
-use crate::medium::{fastexp, homogeneous_t_maj, MajorantEvent, Medium, PhaseFunction};
+use crate::medium::{homogeneous_t_maj, MajorantEvent, Medium, PhaseFunction};
 use crate::nested::InteriorList;
 use crate::sampler::{hash, Pcg32, Sampler};
 use crate::scene::{Scene, SurfaceInteraction};

@@ -12,7 +12,7 @@ pub use sunsky::{
 use crate::geometry::{Frame, Transform};
 use crate::sampling::{uniform_sphere, Distribution2D, UNIFORM_SPHERE_PDF};
 use crate::shape::{Shape, ShapeSample};
-use crate::spectrum::rgb2spec::sigmoid_polynomial;
+use crate::spectrum::rgb2spec::sigmoid_polynomial4;
 use crate::spectrum::{
     cie, color, unbounded_coeffs, SampledSpectrum, SampledWavelengths, Spectrum,
 };
@@ -215,6 +215,7 @@ impl Envmap {
             fx * fy,
         ];
         let mut scale = 0.0;
+        let lambda = glam::Vec4::from_array(wl.lambda);
         let mut s = SampledSpectrum::zero();
         for (k, (x, y)) in [(xa, ya), (xb, ya), (xa, yb), (xb, yb)]
             .into_iter()
@@ -222,9 +223,9 @@ impl Envmap {
         {
             let (c, sc) = self.texels[y * self.width + x];
             scale += w[k] * sc;
-            s += SampledSpectrum::from_fn(|i| sigmoid_polynomial(c, wl.lambda[i])) * w[k];
+            s += SampledSpectrum(sigmoid_polynomial4(c, lambda).to_array()) * w[k];
         }
-        s * SampledSpectrum::from_fn(|i| cie::d65(wl.lambda[i])) * (scale * self.scale)
+        s * SampledSpectrum(cie::d65_4(lambda).to_array()) * (scale * self.scale)
     }
     /// Mitsuba 3's mapping: u = atan2(x, −z)/2π, v = acos(y)/π in the map's local frame.
     fn direction_to_uv(&self, d: Vec3) -> Vec2 {

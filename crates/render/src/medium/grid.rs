@@ -4,11 +4,9 @@
 
 use super::{MajorantSegment, PhaseFunction};
 use crate::geometry::{Ray, Transform};
-use crate::spectrum::rgb2spec::sigmoid_polynomial;
-use crate::spectrum::{
-    unbounded_coeffs, SampledSpectrum, SampledWavelengths, Spectrum, N_WAVELENGTHS,
-};
-use glam::{UVec3, Vec3};
+use crate::spectrum::rgb2spec::sigmoid_polynomial4;
+use crate::spectrum::{unbounded_coeffs, SampledSpectrum, SampledWavelengths, Spectrum};
+use glam::{UVec3, Vec3, Vec4};
 use std::sync::Arc;
 
 /// Why a voxel grid cannot be used.
@@ -265,19 +263,17 @@ impl VolumeGrid {
         let Some(corners) = self.corners(p) else {
             return SampledSpectrum::zero();
         };
-        let mut spectrum = [0.0f32; N_WAVELENGTHS];
+        let lambda = Vec4::from_array(wl.lambda);
+        let mut spectrum = Vec4::ZERO;
         let mut scale = 0.0f32;
         for (i, w) in corners {
             if w > 0.0 {
                 let v = self.spectral[i];
-                let k = [v[0], v[1], v[2]];
-                for (s, &l) in spectrum.iter_mut().zip(&wl.lambda) {
-                    *s += w * sigmoid_polynomial(k, l);
-                }
+                spectrum += w * sigmoid_polynomial4([v[0], v[1], v[2]], lambda);
                 scale += w * v[3];
             }
         }
-        SampledSpectrum(spectrum.map(|s| s * scale))
+        SampledSpectrum((spectrum * scale).to_array())
     }
 
     /// The value at a world-space point.

@@ -2,13 +2,13 @@
 //! of the radiative transfer equation, and free-flight sampling against a majorant for the
 //! null-scattering path integral (Novák et al. 2014; Miller et al. 2019; pbrt-v4 §14.2).
 
-pub mod fastexp;
 pub mod grid;
 pub mod phase;
 
 pub use grid::{GridMedium, VolumeGrid};
 pub use phase::{PhaseFunction, PhaseSample};
 
+use crate::fastexp;
 use crate::geometry::Ray;
 use crate::sampler::Pcg32;
 use crate::spectrum::{SampledSpectrum, SampledWavelengths, Spectrum};

@@ -263,17 +263,8 @@ impl SampledWavelengths {
     /// Converts a spectral radiance sample at these wavelengths to CIE XYZ: the Monte Carlo
     /// estimate (1/N) Σ x̄(λᵢ) L(λᵢ) / p(λᵢ), normalised by ∫ȳ as Mitsuba 3 does.
     pub fn to_xyz(&self, l: SampledSpectrum) -> [f32; 3] {
-        let pdf = Vec4::from_array(self.pdf);
-        // A terminated wavelength (pdf 0) contributes nothing, whatever its value.
-        let w = Vec4::select(
-            pdf.cmpne(Vec4::ZERO),
-            Vec4::from_array(l.0) / pdf,
-            Vec4::ZERO,
-        )
-        .to_array();
-        let b = xyz_bar4(self.lambda);
-        let xyz = b[0] * w[0] + b[1] * w[1] + b[2] * w[2] + b[3] * w[3];
-        (xyz / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
+        let t = self.xyz_terms(l);
+        ((t[0] + t[1] + t[2] + t[3]) / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
             .truncate()
             .to_array()
     }
@@ -281,11 +272,26 @@ impl SampledWavelengths {
     /// [`Self::to_xyz`] of each wavelength's part of `l` alone (zero for a terminated
     /// wavelength): the four sum to `to_xyz(l)`.
     pub fn to_xyz_each(&self, l: SampledSpectrum) -> [[f32; 3]; N_WAVELENGTHS] {
-        std::array::from_fn(|i| {
-            self.to_xyz(SampledSpectrum::from_fn(
-                |j| if i == j { l.0[i] } else { 0.0 },
-            ))
+        self.xyz_terms(l).map(|t| {
+            (t / (N_WAVELENGTHS as f32 * CIE_Y_INTEGRAL))
+                .truncate()
+                .to_array()
         })
+    }
+
+    /// (x̄, ȳ, z̄, 0)(λᵢ) L(λᵢ) / p(λᵢ) per wavelength; a terminated wavelength (pdf 0)
+    /// contributes nothing, whatever its value.
+    #[inline]
+    fn xyz_terms(&self, l: SampledSpectrum) -> [Vec4; N_WAVELENGTHS] {
+        let pdf = Vec4::from_array(self.pdf);
+        let w = Vec4::select(
+            pdf.cmpne(Vec4::ZERO),
+            Vec4::from_array(l.0) / pdf,
+            Vec4::ZERO,
+        )
+        .to_array();
+        let b = xyz_bar4(self.lambda);
+        std::array::from_fn(|i| b[i] * w[i])
     }
 }
 
