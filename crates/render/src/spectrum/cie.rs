@@ -107,12 +107,18 @@ fn cells4(lambda: Vec4) -> ([usize; 4], Vec4, BVec4A) {
         .min(Vec4::splat((N_SAMPLES - 2) as f32))
         .trunc();
     let f = x - i;
-    // A whole number below 2²³ plus 2²³ holds the number in its mantissa bits: a cheaper
-    // conversion than the saturating `as usize`, lane by lane.
-    let i = (i + Vec4::splat(8_388_608.0))
-        .to_array()
-        .map(|v| v.to_bits() as usize & INDEX_MASK);
+    let i = lane_indices(i).map(|i| i & INDEX_MASK);
     (i, f, inside)
+}
+
+/// Four whole numbers in [0, 2²³) as indices. A whole number below 2²³ plus 2²³ holds the
+/// number in its mantissa bits: a cheaper conversion than the saturating `as usize`, lane by
+/// lane.
+#[inline]
+pub(super) fn lane_indices(i: Vec4) -> [usize; 4] {
+    (i + Vec4::splat(8_388_608.0))
+        .to_array()
+        .map(|v| (v.to_bits() & 0x7f_ffff) as usize)
 }
 
 #[inline]

@@ -186,11 +186,21 @@ pub fn sample_visible_wavelength(u: f32) -> f32 {
 /// cosh²(atanh y) = 1/(1 − y²), hence p(λ) = 0.0039398 (1 − y²).
 #[inline]
 pub fn sample_visible_wavelength_with_pdf(u: f32) -> (f32, f32) {
-    let y = 0.856_910_6 - 1.827_502 * u;
+    let y = VISIBLE_Y0 - VISIBLE_Y_SLOPE * u;
     let atanh = 0.5 * ((1.0 + y) / (1.0 - y)).ln();
-    let lambda = (538.0 - 138.888_89 * atanh).clamp(LAMBDA_MIN, LAMBDA_MAX);
-    (lambda, 0.003_939_804_2 * (1.0 - y * y))
+    let lambda = (VISIBLE_CENTRE - VISIBLE_INV_K * atanh).clamp(LAMBDA_MIN, LAMBDA_MAX);
+    (lambda, VISIBLE_PDF_NORM * (1.0 - y * y))
 }
+
+// The constants of the visible-range inverse CDF, shared by the scalar and four-lane versions.
+const VISIBLE_Y0: f32 = 0.856_910_6;
+const VISIBLE_Y_SLOPE: f32 = 1.827_502;
+/// nm.
+const VISIBLE_CENTRE: f32 = 538.0;
+/// 1 / 0.0072, nm.
+const VISIBLE_INV_K: f32 = 138.888_89;
+/// nm⁻¹.
+const VISIBLE_PDF_NORM: f32 = 0.003_939_804_2;
 
 impl SampledWavelengths {
     /// Four wavelengths from one uniform number: the hero λ₀ from `u`, the others from
@@ -200,13 +210,13 @@ impl SampledWavelengths {
         // same values); only the logarithm is taken lane by lane.
         let up = Vec4::splat(u) + Vec4::new(0.0, 0.25, 0.5, 0.75);
         let up = Vec4::select(up.cmpge(Vec4::ONE), up - Vec4::ONE, up);
-        let y = Vec4::splat(0.856_910_6) - Vec4::splat(1.827_502) * up;
+        let y = Vec4::splat(VISIBLE_Y0) - Vec4::splat(VISIBLE_Y_SLOPE) * up;
         let ratio = (Vec4::ONE + y) / (Vec4::ONE - y);
         let atanh = Vec4::splat(0.5) * Vec4::from_array(ratio.to_array().map(f32::ln));
-        let lambda = (Vec4::splat(538.0) - Vec4::splat(138.888_89) * atanh)
+        let lambda = (Vec4::splat(VISIBLE_CENTRE) - Vec4::splat(VISIBLE_INV_K) * atanh)
             .max(Vec4::splat(LAMBDA_MIN))
             .min(Vec4::splat(LAMBDA_MAX));
-        let pdf = Vec4::splat(0.003_939_804_2) * (Vec4::ONE - y * y);
+        let pdf = Vec4::splat(VISIBLE_PDF_NORM) * (Vec4::ONE - y * y);
         Self {
             lambda: lambda.to_array(),
             pdf: pdf.to_array(),

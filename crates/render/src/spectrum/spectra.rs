@@ -112,10 +112,7 @@ impl PiecewiseLinear {
                 count += Vec4::select(Vec4::splat(t).cmple(l4), Vec4::ONE, Vec4::ZERO);
             }
             let i = count.clamp(Vec4::ONE, Vec4::splat((n - 1) as f32)) - Vec4::ONE;
-            // A whole number below 2²³ plus 2²³ holds the number in its mantissa bits.
-            (i + Vec4::splat(8_388_608.0))
-                .to_array()
-                .map(|v| (v.to_bits() & 0x7f_ffff) as usize)
+            super::cie::lane_indices(i)
         } else {
             lambda.map(|l| self.lambda.partition_point(|&t| t <= l).clamp(1, n - 1) - 1)
         };
