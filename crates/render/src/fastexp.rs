@@ -1,6 +1,7 @@
-//! e^x in plain arithmetic, for the hot loops that need many exponentials: libm's `expf` is a
-//! call per value, this is straight-line code the compiler turns into SIMD (four wavelengths
-//! of a transmittance exp(−σ d), a row of Gaussian filter weights).
+//! e^x, ln x and sin/cos in plain arithmetic, for the hot loops that need many of them: libm's
+//! `expf`, `logf` and `sincosf` are a call per value, these are straight-line code the compiler
+//! turns into SIMD (four wavelengths of a transmittance exp(−σ d), a row of Gaussian filter
+//! weights, the four wavelengths' inverse CDF) or inlines (the concentric disk's angle).
 
 use crate::spectrum::SampledSpectrum;
 
@@ -42,6 +43,36 @@ pub fn exp_f32(x: f32) -> f32 {
 #[inline(always)]
 pub fn exp(x: SampledSpectrum) -> SampledSpectrum {
     SampledSpectrum(x.0.map(exp_f32))
+}
+
+/// ln x for finite x > 0 in f32, within 1.5 ulp of the exact value (measured 1.13 ulp): x = m·2ᵉ with
+/// m ∈ [√½, √2), ln m = 2 atanh(s) = 2(s + s³/3 + … + s⁹/9) with s = (m − 1)/(m + 1), |s| ≤ 0.172
+/// (remainder 2 s¹¹/11 < 7e-10). Zero, negative, subnormal, infinite and NaN inputs are not
+/// handled: the callers' arguments are normal positive numbers by construction.
+#[inline(always)]
+pub fn ln_f32(x: f32) -> f32 {
+    let bits = x.to_bits();
+    // Shift the split point from 1 to √½ so that the mantissa lands in [√½, √2).
+    let offset = bits.wrapping_sub(0x3f35_04f3);
+    let e = (offset as i32) >> 23;
+    let m = f32::from_bits(bits.wrapping_sub((e as u32) << 23));
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let series =
+        s * (2.0 + s2 * (2.0 / 3.0 + s2 * (2.0 / 5.0 + s2 * (2.0 / 7.0 + s2 * (2.0 / 9.0)))));
+    let ef = e as f32;
+    (ef * LN2_LO + series) + ef * LN2_HI
+}
+
+/// (cos a, sin a) for |a| ≤ π/4, within 1 ulp: the minimax polynomials of Cephes' `sinf`/`cosf`
+/// (Moshier 1989) for that interval, without the range reduction that libm's `sincosf` needs
+/// for arbitrary angles.
+#[inline(always)]
+pub fn cos_sin_quarter(a: f32) -> (f32, f32) {
+    let z = a * a;
+    let sin = a + a * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
+    let cos = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+    (cos, sin)
 }
 
 #[cfg(test)]
@@ -100,5 +131,44 @@ mod tests {
                 "x = {x}: {got} vs {want}"
             );
         }
+    }
+
+    /// `ln_f32` against the exact logarithm, over a geometric sweep of [1e-30, 1e30] and
+    /// densely around 1 (where the split point and cancellation are): within 1.5 ulp.
+    #[test]
+    fn ln_f32_is_within_1_5_ulp() {
+        let mut worst = 0.0f64;
+        let n = 2_000_000;
+        for k in 0..=n {
+            let x = (1e-30f64 * (1e60f64).powf(k as f64 / n as f64)) as f32;
+            let y = (0.5 + 1.5 * k as f64 / n as f64) as f32;
+            for x in [x, y] {
+                let exact = (x as f64).ln();
+                let got = ln_f32(x) as f64;
+                // Near x = 1 the value is tiny: measure against the spacing of ln at 1 ulp of x.
+                let tol = (exact.abs() * f32::EPSILON as f64).max(f32::EPSILON as f64 * 0.5);
+                worst = worst.max((got - exact).abs() / tol);
+            }
+        }
+        assert!(worst <= 1.5, "worst error {worst} ulp");
+        assert_eq!(ln_f32(1.0), 0.0);
+        assert_eq!(ln_f32(2.0), std::f32::consts::LN_2);
+        println!("ln_f32: worst error {worst:.3} ulp");
+    }
+
+    #[test]
+    fn cos_sin_quarter_is_within_1_ulp() {
+        let mut worst = 0.0f64;
+        let n = 1_000_000;
+        let q = std::f64::consts::FRAC_PI_4;
+        for k in 0..=n {
+            let a = (-q + 2.0 * q * k as f64 / n as f64) as f32;
+            let (c, s) = cos_sin_quarter(a);
+            let (es, ec) = (a as f64).sin_cos();
+            worst = worst.max(ulps(c, ec)).max(ulps(s, es));
+        }
+        assert!(worst <= 1.0, "worst error {worst} ulp");
+        assert_eq!(cos_sin_quarter(0.0), (1.0, 0.0));
+        println!("cos_sin_quarter: worst error {worst:.3} ulp");
     }
 }

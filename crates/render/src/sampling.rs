@@ -2,6 +2,7 @@
 //! distributions. Each warp has its pdf beside it; the χ² tests below check them against
 //! each other.
 
+use crate::fastexp::cos_sin_quarter;
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -27,12 +28,15 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     if o.x == 0.0 && o.y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
-        (o.x, PI / 4.0 * (o.y / o.x))
+    // θ = π/4 · o.y/o.x, or π/2 − π/4 · o.x/o.y, whose cosine and sine are the sine and
+    // cosine of π/4 · o.x/o.y: either way one angle in [−π/4, π/4].
+    if o.x.abs() > o.y.abs() {
+        let (c, s) = cos_sin_quarter(PI / 4.0 * (o.y / o.x));
+        o.x * Vec2::new(c, s)
     } else {
-        (o.y, PI / 2.0 - PI / 4.0 * (o.x / o.y))
-    };
-    r * Vec2::new(theta.cos(), theta.sin())
+        let (c, s) = cos_sin_quarter(PI / 4.0 * (o.x / o.y));
+        o.y * Vec2::new(s, c)
+    }
 }
 
 /// Uniform direction on the unit sphere: pdf = 1/(4π).

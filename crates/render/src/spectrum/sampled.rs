@@ -187,7 +187,7 @@ pub fn sample_visible_wavelength(u: f32) -> f32 {
 #[inline]
 pub fn sample_visible_wavelength_with_pdf(u: f32) -> (f32, f32) {
     let y = VISIBLE_Y0 - VISIBLE_Y_SLOPE * u;
-    let atanh = 0.5 * ((1.0 + y) / (1.0 - y)).ln();
+    let atanh = 0.5 * crate::fastexp::ln_f32((1.0 + y) / (1.0 - y));
     let lambda = (VISIBLE_CENTRE - VISIBLE_INV_K * atanh).clamp(LAMBDA_MIN, LAMBDA_MAX);
     (lambda, VISIBLE_PDF_NORM * (1.0 - y * y))
 }
@@ -207,12 +207,13 @@ impl SampledWavelengths {
     /// `u + i/4 (mod 1)`, each through the visible-range inverse CDF (stratified over the pdf).
     pub fn sample_visible(u: f32) -> Self {
         // `sample_visible_wavelength_with_pdf` four lanes wide (the same operations, so the
-        // same values); only the logarithm is taken lane by lane.
+        // same values).
         let up = Vec4::splat(u) + Vec4::new(0.0, 0.25, 0.5, 0.75);
         let up = Vec4::select(up.cmpge(Vec4::ONE), up - Vec4::ONE, up);
         let y = Vec4::splat(VISIBLE_Y0) - Vec4::splat(VISIBLE_Y_SLOPE) * up;
         let ratio = (Vec4::ONE + y) / (Vec4::ONE - y);
-        let atanh = Vec4::splat(0.5) * Vec4::from_array(ratio.to_array().map(f32::ln));
+        let atanh =
+            Vec4::splat(0.5) * Vec4::from_array(ratio.to_array().map(crate::fastexp::ln_f32));
         let lambda = (Vec4::splat(VISIBLE_CENTRE) - Vec4::splat(VISIBLE_INV_K) * atanh)
             .max(Vec4::splat(LAMBDA_MIN))
             .min(Vec4::splat(LAMBDA_MAX));
