@@ -207,21 +207,34 @@ impl Block {
         let r = filter.radius();
         // Pixel i has its centre at i + 0.5.
         let p = pos - Vec2::splat(0.5) - self.origin.as_vec2();
-        // The pixels within the radius: ⌈p − r⌉ = −⌊r − p⌋ and ⌊p + r⌋, four at once (glam's
-        // floor needs no libm call, unlike `f32::floor` on x86-64 without SSE4.1).
-        let ends =
-            Vec4::new(r - p.x, r - p.y, p.x + r, p.y + r).floor() * Vec4::new(-1.0, -1.0, 1.0, 1.0);
-        let ends = ends.as_ivec4();
-        let x0 = ends.x.max(0);
-        let y0 = ends.y.max(0);
-        let x1 = ends.z.min(self.size.x as i32 - 1);
-        let y1 = ends.w.min(self.size.y as i32 - 1);
-        if x0 > x1 || y0 > y1 {
+        // The pixels within the radius, ⌈p − r⌉ = −⌊r − p⌋ to ⌊p + r⌋, clamped to the block while
+        // still floats so that the conversions need no saturation (NaN fails the test).
+        let x0 = (-(r - p.x).floor()).max(0.0);
+        let y0 = (-(r - p.y).floor()).max(0.0);
+        let x1 = (p.x + r).floor().min((self.size.x - 1) as f32);
+        let y1 = (p.y + r).floor().min((self.size.y - 1) as f32);
+        if !(x0 <= x1 && y0 <= y1) {
+            return;
+        }
+        // SAFETY: all four are integers in [0, size) (a block is far smaller than 2³¹ pixels).
+        let [x0, y0, x1, y1] = [x0, y0, x1, y1].map(|v| unsafe { v.to_int_unchecked::<i32>() });
+        let value = Vec4::new(rgb[0], rgb[1], rgb[2], 1.0);
+        if x0 == x1 && y0 == y1 {
+            // One pixel (the box filter's usual case): the same arithmetic as `splat`, without
+            // its rows and slices.
+            let (dx, dy) = (x0 as f32 - p.x, y0 as f32 - p.y);
+            let (wx, wy) = match *filter {
+                Filter::Box { radius } => (box_weight(dx, radius), box_weight(dy, radius)),
+                _ => (filter.eval(dx), filter.eval(dy)),
+            };
+            let i = y0 as usize * self.size.x as usize + x0 as usize;
+            if let Some(px) = self.data.get_mut(i) {
+                *px += (value * wx) * wy;
+            }
             return;
         }
         let first = UVec2::new(x0 as u32, y0 as u32);
         let n = UVec2::new((x1 - x0 + 1) as u32, (y1 - y0 + 1) as u32);
-        let value = Vec4::new(rgb[0], rgb[1], rgb[2], 1.0);
         // Weight arrays just long enough: 1–2 pixels per axis for the box, 4 for the Gaussian,
         // Mitchell and Catmull–Rom, 6 for Lanczos.
         match n.max_element() {
