@@ -39,6 +39,52 @@ pub fn exp_f32(x: f32) -> f32 {
     }
 }
 
+/// [`exp_f32`] in four lanes at once, bit for bit the same for every x ≥ −104 (below that,
+/// 0 as well); NaN lanes give an unspecified value. The integer steps (2ⁿ by the exponent bits)
+/// have no glam form, so they use SSE2 directly on x86-64 and a lane loop elsewhere.
+#[inline(always)]
+pub fn exp4(x: glam::Vec4) -> glam::Vec4 {
+    use glam::Vec4;
+    let xc = x.max(Vec4::splat(-104.0)).min(Vec4::splat(88.0));
+    let n = (xc * std::f32::consts::LOG2_E + Vec4::splat(ROUND)) - Vec4::splat(ROUND);
+    let r = (xc - n * LN2_HI) - n * LN2_LO;
+    let e = Vec4::ONE
+        + r * (Vec4::ONE
+            + r * (Vec4::splat(0.5)
+                + r * (Vec4::splat(1.0 / 6.0)
+                    + r * (Vec4::splat(1.0 / 24.0)
+                        + r * (Vec4::splat(1.0 / 120.0)
+                            + r * (Vec4::splat(1.0 / 720.0) + r * (1.0 / 5040.0)))))));
+    let (s1, s2) = pow2_halves(n);
+    let y = e * s1 * s2;
+    Vec4::select(x.cmplt(Vec4::splat(-104.0)), Vec4::ZERO, y)
+}
+
+/// 2^⌊n/2⌋ and 2^(n − ⌊n/2⌋) for integral n in [−151, 127], lane by lane.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn pow2_halves(n: glam::Vec4) -> (glam::Vec4, glam::Vec4) {
+    use std::arch::x86_64::*;
+    // SAFETY: SSE2 is part of the x86-64 baseline.
+    unsafe {
+        let ni = _mm_cvttps_epi32(n.into());
+        let h = _mm_srai_epi32::<1>(ni);
+        let bias = _mm_set1_epi32(127);
+        let s1 = _mm_slli_epi32::<23>(_mm_add_epi32(h, bias));
+        let s2 = _mm_slli_epi32::<23>(_mm_add_epi32(_mm_sub_epi32(ni, h), bias));
+        (_mm_castsi128_ps(s1).into(), _mm_castsi128_ps(s2).into())
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn pow2_halves(n: glam::Vec4) -> (glam::Vec4, glam::Vec4) {
+    let ni = n.to_array().map(|v| v as i32);
+    let s1 = ni.map(|n| f32::from_bits((((n >> 1) + 127) << 23) as u32));
+    let s2 = ni.map(|n| f32::from_bits(((n - (n >> 1) + 127) << 23) as u32));
+    (glam::Vec4::from_array(s1), glam::Vec4::from_array(s2))
+}
+
 /// [`exp_f32`] per wavelength (x ≤ 88): [`SampledSpectrum::exp`] to within 2 ulp.
 #[inline(always)]
 pub fn exp(x: SampledSpectrum) -> SampledSpectrum {
@@ -170,5 +216,24 @@ mod tests {
         assert!(worst <= 1.0, "worst error {worst} ulp");
         assert_eq!(cos_sin_quarter(0.0), (1.0, 0.0));
         println!("cos_sin_quarter: worst error {worst:.3} ulp");
+    }
+
+    /// `exp4` is `exp_f32` lane by lane, bit for bit, over the whole range and beyond it.
+    #[test]
+    fn exp4_matches_exp_f32_bit_for_bit() {
+        let n = 1_000_000;
+        for k in 0..=n {
+            let x = -120.0 + 220.0 * k as f32 / n as f32;
+            let xs = [x, -x, 0.5 * x, x - 0.37];
+            let got = exp4(glam::Vec4::from_array(xs)).to_array();
+            for (g, x) in got.iter().zip(xs) {
+                assert_eq!(g.to_bits(), exp_f32(x).to_bits(), "x = {x}");
+            }
+        }
+        let edge = [0.0, -0.0, f32::NEG_INFINITY, f32::INFINITY];
+        let got = exp4(glam::Vec4::from_array(edge)).to_array();
+        for (g, x) in got.iter().zip(edge) {
+            assert_eq!(g.to_bits(), exp_f32(x).to_bits(), "x = {x}");
+        }
     }
 }

@@ -4,8 +4,8 @@
 //! the filter radius, weighted by the filter, and a pixel's value is Σ w·L / Σ w. Blocks are
 //! merged in a fixed order, so the image does not depend on how tiles were scheduled.
 
-use crate::fastexp::exp_f32;
-use glam::{UVec2, Vec2, Vec4};
+use crate::fastexp::{exp4, exp_f32};
+use glam::{IVec2, UVec2, Vec2, Vec4};
 use std::path::Path;
 
 /// A pixel reconstruction filter (Mitsuba's `rfilter`).
@@ -97,6 +97,28 @@ fn row<const N: usize>(first: i32, p: f32, weight: impl Fn(f32) -> f32) -> [f32;
     out
 }
 
+/// [`row`] of [`gaussian_weight`]s, four exponentials at a time where `N` allows (the same
+/// values: [`exp4`] is [`exp_f32`] lane by lane).
+#[inline(always)]
+fn gaussian_row<const N: usize>(first: i32, p: f32, alpha: f32, bias: f32) -> [f32; N] {
+    if N % 4 != 0 {
+        return row(first, p, |x| gaussian_weight(x, alpha, bias));
+    }
+    let mut out = [0f32; N];
+    for (k, chunk) in out.chunks_exact_mut(4).enumerate() {
+        let i = (4 * k) as i32;
+        let x = Vec4::new(
+            (first + i) as f32 - p,
+            (first + i + 1) as f32 - p,
+            (first + i + 2) as f32 - p,
+            (first + i + 3) as f32 - p,
+        );
+        let w = (exp4(Vec4::splat(alpha) * x * x) - Vec4::splat(bias)).max(Vec4::ZERO);
+        chunk.copy_from_slice(&w.to_array());
+    }
+    out
+}
+
 impl Default for Filter {
     fn default() -> Self {
         Filter::Gaussian { stddev: 0.5 }
@@ -127,11 +149,27 @@ impl Filter {
             Filter::Tent { radius } => row(first, p, |x| tent_weight(x, radius)),
             Filter::Gaussian { stddev } => {
                 let (alpha, bias) = gaussian_constants(stddev);
-                row(first, p, |x| gaussian_weight(x, alpha, bias))
+                gaussian_row(first, p, alpha, bias)
             }
             Filter::Mitchell { b, c } => row(first, p, |x| mitchell_netravali(x, b, c)),
             Filter::CatmullRom => row(first, p, |x| mitchell_netravali(x, 0.0, 0.5)),
             Filter::Lanczos { lobes } => row(first, p, |x| lanczos_weight(x, lobes)),
+        }
+    }
+
+    /// [`Self::eval_row`] for the columns (`first.x`, `p.x`) and the rows (`first.y`, `p.y`)
+    /// of a splat, the filter's constants computed once for both.
+    #[inline(always)]
+    pub fn eval_rows<const N: usize>(&self, first: IVec2, p: Vec2) -> ([f32; N], [f32; N]) {
+        match *self {
+            Filter::Gaussian { stddev } => {
+                let (alpha, bias) = gaussian_constants(stddev);
+                (
+                    gaussian_row(first.x, p.x, alpha, bias),
+                    gaussian_row(first.y, p.y, alpha, bias),
+                )
+            }
+            _ => (self.eval_row(first.x, p.x), self.eval_row(first.y, p.y)),
         }
     }
 
@@ -263,16 +301,29 @@ impl Block {
         value: Vec4,
         filter: &Filter,
     ) {
-        let wx: [f32; N] = filter.eval_row(first.x as i32, p.x);
-        let wy: [f32; N] = filter.eval_row(first.y as i32, p.y);
+        let (wx, wy): ([f32; N], [f32; N]) = filter.eval_rows(first.as_ivec2(), p);
         // The value weighted by each column's weight, then by each row's: one 4-wide
         // multiply-add per pixel.
         let columns: [Vec4; N] = std::array::from_fn(|i| value * wx[i]);
+        let stride = self.size.x as usize;
+        if n.x as usize == N {
+            // Whole rows of N (the Gaussian's usual 4 × 4): fixed-length loops that unroll.
+            for (j, &wyj) in wy.iter().enumerate().take(n.y as usize) {
+                let start = (first.y as usize + j) * stride + first.x as usize;
+                let Some(row) = self.data.get_mut(start..start + N) else {
+                    return;
+                };
+                let row: &mut [Vec4; N] = row.try_into().expect("a slice of length N");
+                for (px, &c) in row.iter_mut().zip(&columns) {
+                    *px += c * wyj;
+                }
+            }
+            return;
+        }
         let (columns, wy) = (
             &columns[..(n.x as usize).min(N)],
             &wy[..(n.y as usize).min(N)],
         );
-        let stride = self.size.x as usize;
         for (j, &wyj) in wy.iter().enumerate() {
             let start = (first.y as usize + j) * stride + first.x as usize;
             let Some(row) = self.data.get_mut(start..start + columns.len()) else {
