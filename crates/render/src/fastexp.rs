@@ -39,8 +39,8 @@ pub fn exp_f32(x: f32) -> f32 {
     }
 }
 
-/// [`exp_f32`] in four lanes at once, bit for bit the same for every x ≥ −104 (below that,
-/// 0 as well); NaN lanes give an unspecified value. The integer steps (2ⁿ by the exponent bits)
+/// [`exp_f32`] in four lanes at once, bit for bit the same for every input (NaN stays NaN).
+/// The integer steps (2ⁿ by the exponent bits)
 /// have no glam form, so they use SSE2 directly on x86-64 and a lane loop elsewhere.
 #[inline(always)]
 pub fn exp4(x: glam::Vec4) -> glam::Vec4 {
@@ -57,7 +57,9 @@ pub fn exp4(x: glam::Vec4) -> glam::Vec4 {
                             + r * (Vec4::splat(1.0 / 720.0) + r * (1.0 / 5040.0)))))));
     let (s1, s2) = pow2_halves(n);
     let y = e * s1 * s2;
-    Vec4::select(x.cmplt(Vec4::splat(-104.0)), Vec4::ZERO, y)
+    let y = Vec4::select(x.cmplt(Vec4::splat(-104.0)), Vec4::ZERO, y);
+    // max/min above replaced NaN by a bound: give it back.
+    Vec4::select(x.cmpeq(x), y, x)
 }
 
 /// 2^⌊n/2⌋ and 2^(n − ⌊n/2⌋) for integral n in [−151, 127], lane by lane.
@@ -88,7 +90,7 @@ fn pow2_halves(n: glam::Vec4) -> (glam::Vec4, glam::Vec4) {
 /// [`exp_f32`] per wavelength (x ≤ 88): [`SampledSpectrum::exp`] to within 2 ulp.
 #[inline(always)]
 pub fn exp(x: SampledSpectrum) -> SampledSpectrum {
-    SampledSpectrum(x.0.map(exp_f32))
+    SampledSpectrum(exp4(glam::Vec4::from_array(x.0)).to_array())
 }
 
 /// ln x for finite x > 0 in f32, within 1.5 ulp of the exact value (measured 1.13 ulp): x = m·2ᵉ with
@@ -235,5 +237,8 @@ mod tests {
         for (g, x) in got.iter().zip(edge) {
             assert_eq!(g.to_bits(), exp_f32(x).to_bits(), "x = {x}");
         }
+        let got = exp4(glam::Vec4::new(f32::NAN, 1.0, -f32::NAN, -200.0)).to_array();
+        assert!(got[0].is_nan() && got[2].is_nan());
+        assert_eq!([got[1], got[3]], [exp_f32(1.0), 0.0]);
     }
 }
