@@ -13,6 +13,7 @@ use crate::geometry::{
     Transform, Triangle4, WatertightRay,
 };
 use crate::light::{Light, LightSample, SceneSphere};
+use crate::medium::sealed::{sealed_media, SceneLayout};
 use crate::medium::Medium;
 use crate::nested::NestedInterfaces;
 use crate::sampling::Distribution1D;
@@ -186,6 +187,11 @@ pub struct Scene {
     pub media: Vec<Medium>,
     /// The medium the sensor sits in (Mitsuba's `<ref>` to a medium inside the sensor).
     pub camera_medium: Option<u32>,
+    /// Per medium: sealed inside a blocking closed shape with every light outside it (see
+    /// [`crate::medium::sealed`]), so that `volpath` skips light sampling from scattering
+    /// vertices in it. Set by [`Scene::with_media`]; clearing it turns the shortcut off and
+    /// renders the same image, more slowly.
+    pub sealed_media: Vec<bool>,
     /// Interfaces between overlapping prioritised dielectrics (see [`crate::nested`]).
     pub nested: NestedInterfaces,
     /// Placed copies of shape groups.
@@ -325,6 +331,7 @@ impl Scene {
             sphere,
             media: Vec::new(),
             camera_medium: None,
+            sealed_media: Vec::new(),
             nested: NestedInterfaces::default(),
             instances,
             accel,
@@ -357,7 +364,37 @@ impl Scene {
         self.media = media;
         self.camera_medium = camera_medium;
         self.nested = NestedInterfaces::build(&self.shapes, &mut self.bsdfs);
+        let mut in_group = vec![false; self.shapes.len()];
+        for g in &self.groups {
+            for p in g.block_prims.iter().flatten() {
+                if p.index != INSTANCE && p.shape != NO_PRIM.shape {
+                    in_group[p.shape as usize] = true;
+                }
+            }
+        }
+        let instance_bounds: Vec<Aabb> = self
+            .instances
+            .iter()
+            .map(|i| transformed_bounds(&self.groups[i.group as usize].bvh.bounds(), &i.to_world))
+            .collect();
+        self.sealed_media = sealed_media(
+            &self.shapes,
+            &self.bsdfs,
+            &self.lights,
+            &SceneLayout {
+                in_group: &in_group,
+                instance_bounds: &instance_bounds,
+                media: self.media.len(),
+                camera_medium,
+            },
+        );
         Ok(self)
+    }
+
+    /// Whether medium `m` is sealed (see [`Scene::sealed_media`]).
+    #[inline]
+    pub fn is_sealed(&self, m: u32) -> bool {
+        self.sealed_media.get(m as usize).copied().unwrap_or(false)
     }
 
     /// Number of primitives (triangles and analytic shapes).

@@ -134,6 +134,47 @@ impl TriangleMesh {
         self.total_area
     }
 
+    /// True when the mesh encloses a volume with its front side (the side of the geometric
+    /// normal, flipped with `flip_normals`) outside: every directed edge a→b, vertices compared
+    /// by position, occurs in exactly one triangle and its reverse b→a in exactly one other (a
+    /// watertight, consistently oriented surface, so [`super::intersect_triangle4`]'s
+    /// watertight test lets no ray through), no triangle repeats a position, and the signed
+    /// volume Σ a·(b×c)/6 is positive (negative when flipped). Self-intersection is not
+    /// checked. O(triangles), with a hash map of the edges; meant for scene build.
+    pub fn is_closed(&self) -> bool {
+        use std::collections::HashMap;
+        if self.indices.is_empty() {
+            return false;
+        }
+        // −0 and +0 are one position for the intersection arithmetic.
+        let key = |p: Vec3| p.to_array().map(|c| if c == 0.0 { 0 } else { c.to_bits() });
+        let origin = self.positions[self.indices[0][0] as usize].as_dvec3();
+        let mut edges: HashMap<([u32; 3], [u32; 3]), u32> =
+            HashMap::with_capacity(3 * self.indices.len());
+        let mut volume = 0.0f64;
+        for i in 0..self.indices.len() {
+            let [a, b, c] = self.triangle(i);
+            if a == b || b == c || c == a {
+                return false;
+            }
+            for (p, q) in [(a, b), (b, c), (c, a)] {
+                *edges.entry((key(p), key(q))).or_insert(0) += 1;
+            }
+            // Relative to one vertex so that a small mesh far from the origin keeps its digits.
+            let [a, b, c] = [a, b, c].map(|v| v.as_dvec3() - origin);
+            volume += a.dot(b.cross(c));
+        }
+        let paired = edges
+            .iter()
+            .all(|(&(p, q), &n)| n == 1 && edges.get(&(q, p)) == Some(&1));
+        paired
+            && if self.flip_normals {
+                volume < 0.0
+            } else {
+                volume > 0.0
+            }
+    }
+
     /// Prepares area sampling (a distribution over triangle areas); called for emitters.
     pub fn prepare_sampling(&mut self) {
         if self.area_distribution.is_none() {
@@ -219,5 +260,52 @@ impl TriangleMesh {
             .expect("prepare_sampling before sampling a mesh");
         let (i, _, u_rest) = dist.sample_discrete_remapped(u.x);
         self.surface_point(i, uniform_triangle(Vec2::new(u_rest, u.y)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tetrahedron with outward faces, its triangles given by `faces`.
+    fn tetrahedron(faces: Vec<[u32; 3]>, flip_normals: bool) -> TriangleMesh {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
+        TriangleMesh::new(
+            p,
+            vec![],
+            vec![],
+            faces,
+            &Transform::default(),
+            flip_normals,
+        )
+        .unwrap()
+    }
+
+    const OUTWARD: [[u32; 3]; 4] = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+
+    #[test]
+    fn closed_meshes_are_watertight_consistent_and_outward() {
+        assert!(tetrahedron(OUTWARD.to_vec(), false).is_closed());
+        let inward: Vec<[u32; 3]> = OUTWARD.iter().map(|&[a, b, c]| [a, c, b]).collect();
+        assert!(!tetrahedron(inward.clone(), false).is_closed());
+        assert!(tetrahedron(inward, true).is_closed());
+        assert!(!tetrahedron(OUTWARD.to_vec(), true).is_closed());
+        assert!(
+            !tetrahedron(OUTWARD[..3].to_vec(), false).is_closed(),
+            "open"
+        );
+        let mut one_flipped = OUTWARD.to_vec();
+        one_flipped[3] = [1, 3, 2];
+        assert!(!tetrahedron(one_flipped, false).is_closed(), "inconsistent");
+        let mut doubled = OUTWARD.to_vec();
+        doubled.push([1, 2, 3]);
+        assert!(
+            !tetrahedron(doubled, false).is_closed(),
+            "an edge in three faces"
+        );
+        let mut degenerate = OUTWARD.to_vec();
+        degenerate.push([0, 0, 1]);
+        assert!(!tetrahedron(degenerate, false).is_closed(), "degenerate");
+        assert!(!tetrahedron(vec![], false).is_closed(), "empty");
     }
 }

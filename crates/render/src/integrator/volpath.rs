@@ -9,6 +9,14 @@
 //! is β·L / avg(r_u + r_l): the balance heuristic over the wavelengths and the two
 //! techniques, so that a medium whose σt varies strongly with λ gives no coloured fireflies
 //! (pbrt-v4 §14.3.3).
+//!
+//! Shadow rays pass only `null` surfaces, so from a scattering vertex in a medium that a
+//! blocking closed shape encloses with every light outside it (a *sealed* medium, decided at
+//! scene build by [`crate::medium::sealed`]: e.g. a medium-filled dielectric cube lit from
+//! outside) light sampling would always return zero; there it is skipped, its sampler
+//! dimensions still drawn, so the image is bit for bit the one without the shortcut. The
+//! light such a medium receives arrives through the boundary by phase and BSDF sampling alone,
+//! as it always did.
 
 use crate::bsdf::{Bsdf, ShadedBsdf, TransportMode};
 use crate::fastexp;
@@ -376,6 +384,7 @@ pub(super) fn li(
             let mut terminated = false;
             let mut next_ray = ray;
             let med = &scene.media[m as usize];
+            let sealed = scene.is_sealed(m);
             let homogeneous = cache.homogeneous(scene, m, &wl_now);
             let on_event = |ev: &MajorantEvent, rng: &mut Pcg32| {
                 let sm0 = ev.sigma_maj.0[0];
@@ -402,7 +411,15 @@ pub(super) fn li(
                     // Mitsuba's `sample_emitters="false"`: no light sampling here; the light
                     // that phase sampling then reaches counts in full, as after a delta lobe.
                     let nee = med.samples_emitters();
-                    if nee {
+                    if nee && sealed {
+                        // Every shadow ray from here ends on the medium's blocking boundary
+                        // (crate::medium::sealed): light sampling would add exactly zero. Its
+                        // two sampler dimensions are still drawn so that the rest of the path,
+                        // and so the image, stays the same. (Its ratio-tracking numbers come
+                        // from `rng`, which this segment no longer uses.)
+                        sampler.next_1d();
+                        sampler.next_2d();
+                    } else if nee {
                         l += sample_ld(
                             scene,
                             Scatterer::Medium { phase, p: ev.p, wo },

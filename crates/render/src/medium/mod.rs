@@ -4,6 +4,7 @@
 
 pub mod grid;
 pub mod phase;
+pub mod sealed;
 
 pub use grid::{GridMedium, VolumeGrid};
 pub use phase::{PhaseFunction, PhaseSample};
