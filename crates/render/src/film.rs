@@ -101,7 +101,7 @@ fn row<const N: usize>(first: i32, p: f32, weight: impl Fn(f32) -> f32) -> [f32;
 /// values: [`exp4`] is [`exp_f32`] lane by lane).
 #[inline(always)]
 fn gaussian_row<const N: usize>(first: i32, p: f32, alpha: f32, bias: f32) -> [f32; N] {
-    if N % 4 != 0 {
+    if !N.is_multiple_of(4) {
         return row(first, p, |x| gaussian_weight(x, alpha, bias));
     }
     let mut out = [0f32; N];

@@ -9,8 +9,8 @@
 
 use crate::bsdf::{Bsdf, ShadedBsdf};
 use crate::geometry::{
-    intersect_triangle4, offset_ray_origin, Aabb, Bvh, Frame, LeafBvh, Ray, SurfacePoint,
-    Transform, Triangle4, WatertightRay,
+    intersect_triangle4, intersect_triangle4x2, offset_ray_origin, Aabb, Bvh, Frame, LeafBvh, Ray,
+    SurfacePoint, Transform, Triangle4, WatertightRay,
 };
 use crate::light::{Light, LightSample, SceneSphere};
 use crate::medium::sealed::{sealed_media, SceneLayout};
@@ -638,7 +638,18 @@ impl Accel {
         let mut best_instance: Option<Hit> = None;
         let t = self.bvh.traverse(o, d, t_max, |payload, t_max| {
             let (first, tri, analytic) = leaf_blocks(payload);
-            for b in first..first + tri {
+            // Blocks two at a time (eight lanes in one 256-bit test), an odd one alone.
+            let mut b = first;
+            while b + 1 < first + tri {
+                let (ta, tb) = (&self.blocks[b], &self.blocks[b + 1]);
+                if let Some((lane, h)) = intersect_triangle4x2(&wr, ta, tb, *t_max).nearest() {
+                    *t_max = h.t;
+                    best = Some((b + lane / 4, lane % 4, h.b));
+                    best_instance = None;
+                }
+                b += 2;
+            }
+            if b < first + tri {
                 if let Some((lane, h)) = intersect_triangle4(&wr, &self.blocks[b], *t_max).nearest()
                 {
                     *t_max = h.t;
@@ -682,7 +693,13 @@ impl Accel {
         let wr = WatertightRay::new(o, d);
         self.bvh.any_hit(o, d, t_max, |payload, t_max| {
             let (first, tri, analytic) = leaf_blocks(payload);
-            (first..first + tri).any(|b| intersect_triangle4(&wr, &self.blocks[b], t_max).mask != 0)
+            let end = first + tri;
+            let pairs = (first..end - tri % 2).step_by(2).any(|b| {
+                intersect_triangle4x2(&wr, &self.blocks[b], &self.blocks[b + 1], t_max).mask != 0
+            });
+            pairs
+                || (tri % 2 == 1
+                    && intersect_triangle4(&wr, &self.blocks[end - 1], t_max).mask != 0)
                 || (first + tri..first + tri + analytic).any(|b| {
                     let p = self.block_prims[b][0];
                     if p.index == INSTANCE {

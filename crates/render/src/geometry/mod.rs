@@ -6,6 +6,7 @@ mod disk;
 mod mesh;
 mod sphere;
 mod triangle;
+mod triangle_pair;
 
 pub use bvh::{Bvh, BvhNode, LeafBvh};
 pub use cylinder::{Cylinder, CylinderError};
@@ -15,6 +16,7 @@ pub use sphere::Sphere;
 pub use triangle::{
     intersect_triangle, intersect_triangle4, Triangle4, TriangleHit, TriangleHit4, WatertightRay,
 };
+pub use triangle_pair::{intersect_triangle4x2, TriangleHit8};
 
 use glam::{Mat4, Vec3};
 

@@ -9,16 +9,16 @@ use glam::{Vec3, Vec4};
 #[derive(Clone, Copy, Debug)]
 pub struct WatertightRay {
     o: Vec3,
-    kx: usize,
-    ky: usize,
-    kz: usize,
+    pub(super) kx: usize,
+    pub(super) ky: usize,
+    pub(super) kz: usize,
     sx: f32,
     sy: f32,
     sz: f32,
     /// The origin's permuted coordinates and the shear, splatted for [`intersect_triangle4`]
     /// once per ray rather than once per block of four triangles.
-    o4: [Vec4; 3],
-    s4: [Vec4; 3],
+    pub(super) o4: [Vec4; 3],
+    pub(super) s4: [Vec4; 3],
 }
 
 impl WatertightRay {
