@@ -1,4 +1,4 @@
-//! BVH benchmark: turbid's binned-SAH BVH (collapsed to 4-wide nodes) against the `obvhs` crate (CWBVH and BVH2), on the
+//! BVH benchmark: turbid's binned-SAH BVH (collapsed to 8-wide nodes) against the `obvhs` crate (CWBVH and BVH2), on the
 //! Stanford bunny and on the bunny subdivided to ~1.8M triangles.
 //!
 //! Both hierarchies use turbid's watertight triangle test in their leaf callbacks, so the
@@ -238,8 +238,8 @@ enum Kind {
 impl Kind {
     fn name(self) -> &'static str {
         match self {
-            Kind::Ours => "turbid SAH BVH4",
-            Kind::Ours4 => "turbid BVH4, 4-wide leaf",
+            Kind::Ours => "turbid SAH BVH8",
+            Kind::Ours4 => "turbid BVH8, 4-wide leaf",
             Kind::ObvhsCw => "obvhs CWBVH (medium)",
             Kind::ObvhsBvh2 => "obvhs BVH2 (medium)",
         }

@@ -1,18 +1,17 @@
 //! A bounding volume hierarchy built with the binned surface area heuristic (Wald 2007, "On
 //! fast construction of SAH-based bounding volume hierarchies"), in parallel over subtrees,
-//! then collapsed into a 4-wide hierarchy (each node holds the boxes of its up to four
-//! children in SoA layout, tested together with 4-lane SIMD) for traversal.
-//!
-//! Traversal keeps each child's entry distance on the stack, so a node popped after a closer
-//! hit was found is skipped without re-testing its box, and visits children near-first.
+//! then collapsed into an 8-wide hierarchy (each node holds the boxes of its up to eight
+//! children in SoA layout, tested together with 8-lane SIMD; see `bvh/wide.rs`) for traversal.
+
+mod wide;
 
 use super::Aabb;
-use glam::{Vec3, Vec3A, Vec4};
-use std::mem::MaybeUninit;
+use glam::{Vec3, Vec3A};
+use wide::{WideNode, COUNT_SHIFT, FIRST_MASK, LEAF, WIDTH};
 
 /// A node of the binary hierarchy the builder produces (flattened depth-first: an interior
 /// node's left child follows it, its right child is at `offset`; a leaf holds `count`
-/// primitives starting at `offset`). It is collapsed into [`Bvh`]'s 4-wide nodes.
+/// primitives starting at `offset`). It is collapsed into [`Bvh`]'s 8-wide nodes.
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C, align(32))]
 pub struct BvhNode {
@@ -26,66 +25,11 @@ pub struct BvhNode {
     pub count: u32,
 }
 
-/// A 4-wide node: the bounds of up to four children (empty boxes in unused slots) as
-/// `[min x, min y, min z, max x, max y, max z]` lanes, and a reference per child.
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
-struct WideNode {
-    bounds: [[f32; 4]; 6],
-    /// Interior child: its node index. Leaf: `LEAF | (count - 1) << COUNT_SHIFT | first`.
-    child: [u32; 4],
-}
-
-const LEAF: u32 = 1 << 31;
-const COUNT_SHIFT: u32 = 27;
-const FIRST_MASK: u32 = (1 << COUNT_SHIFT) - 1;
-
-impl WideNode {
-    const EMPTY: WideNode = WideNode {
-        bounds: [
-            [f32::INFINITY; 4],
-            [f32::INFINITY; 4],
-            [f32::INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
-            [f32::NEG_INFINITY; 4],
-        ],
-        child: [u32::MAX; 4],
-    };
-
-    fn set_bounds(&mut self, slot: usize, n: &BvhNode) {
-        for a in 0..3 {
-            self.bounds[a][slot] = n.min[a];
-            self.bounds[3 + a][slot] = n.max[a];
-        }
-    }
-
-    fn bounds(&self) -> Aabb {
-        let mut b = Aabb::EMPTY;
-        for slot in 0..4 {
-            if self.child[slot] != u32::MAX {
-                let min = Vec3::new(
-                    self.bounds[0][slot],
-                    self.bounds[1][slot],
-                    self.bounds[2][slot],
-                );
-                let max = Vec3::new(
-                    self.bounds[3][slot],
-                    self.bounds[4][slot],
-                    self.bounds[5][slot],
-                );
-                b = b.union(&Aabb { min, max });
-            }
-        }
-        b
-    }
-}
-
 /// A BVH over primitives given by their bounds. Leaves refer to positions in
 /// [`Bvh::prim_order`]: callers store their primitives in that order.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    /// 4-wide nodes, root first.
+    /// 8-wide nodes, root first.
     nodes: Vec<WideNode>,
     /// Wide nodes on the longest root-to-leaf path.
     depth: u32,
@@ -111,14 +55,6 @@ const INTERSECT_COST: f32 = 1.0;
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes larger than this are binned in parallel.
 const PARALLEL_BINNING: usize = 1 << 16;
-/// Entries of the traversal stack: at most 3 per level of the wide tree plus one, and the
-/// binary tree (so the wide one) is at most `MAX_SAH_DEPTH` + 32 deep.
-const STACK: usize = 256;
-/// The stack used for trees of at most [`SMALL_DEPTH`] levels (all but pathological ones):
-/// a smaller array is cheaper to set up for each ray.
-const SMALL_STACK: usize = 64;
-const SMALL_DEPTH: u32 = (SMALL_STACK as u32 - 1) / 3;
-
 /// A box in SIMD registers.
 #[derive(Clone, Copy)]
 struct Box3 {
@@ -178,6 +114,9 @@ fn node_from(bounds: &Box3, offset: u32, count: u32) -> BvhNode {
 /// Beyond this depth nodes are split in the middle of their list, which bounds the depth of
 /// any tree (and so the traversal stack) whatever the input.
 const MAX_SAH_DEPTH: u32 = 40;
+/// Deepest binary tree: past [`MAX_SAH_DEPTH`] every split halves the list, and a tree holds
+/// fewer than 2²⁷ primitives.
+const MAX_BINARY_DEPTH: u32 = MAX_SAH_DEPTH + 32;
 
 /// Bounds and centroid bounds of `prims`.
 fn bounds_of(prims: &[BuildPrim]) -> (Box3, Box3) {
@@ -471,17 +410,19 @@ fn child_ref(bin: &[BvhNode], k: usize, out: &mut Vec<WideNode>, depth: &mut u32
     }
 }
 
-/// Collapses the binary subtree at `root` (an interior node) into 4-wide nodes appended to
+/// Collapses the binary subtree at `root` (an interior node) into 8-wide nodes appended to
 /// `out` depth-first, and returns the index of its wide root and the depth of the wide
-/// subtree: children are opened largest surface area first until there are four.
+/// subtree: the interior child with the largest surface area is opened (replaced by its two
+/// children) until there are eight children or only leaves, as the SAH weighs a child by its
+/// area (as in Wald et al. 2008, "Getting rid of packets").
 fn collapse(bin: &[BvhNode], root: usize, out: &mut Vec<WideNode>) -> (u32, u32) {
     let me = out.len();
     out.push(WideNode::EMPTY);
-    let mut kids = [0usize; 4];
+    let mut kids = [0usize; WIDTH];
     kids[0] = root + 1;
     kids[1] = bin[root].offset as usize;
     let mut len = 2;
-    while len < 4 {
+    while len < WIDTH {
         let area = |k: usize| {
             let n = &bin[k];
             Box3 {
@@ -504,56 +445,11 @@ fn collapse(bin: &[BvhNode], root: usize, out: &mut Vec<WideNode>) -> (u32, u32)
     let mut node = WideNode::EMPTY;
     let mut depth = 0;
     for (slot, &k) in kids[..len].iter().enumerate() {
-        node.set_bounds(slot, &bin[k]);
+        node.set_bounds(slot, bin[k].min, bin[k].max);
         node.child[slot] = child_ref(bin, k, out, &mut depth);
     }
     out[me] = node;
     (me as u32, depth + 1)
-}
-
-/// Per-ray data for the 4-wide box test: for each axis, which bounds lane is the near and
-/// which the far plane (by the sign of the direction).
-#[derive(Clone, Copy)]
-struct Ray4 {
-    o: [Vec4; 3],
-    inv_d: [Vec4; 3],
-    near: [usize; 3],
-    far: [usize; 3],
-}
-
-impl Ray4 {
-    #[inline(always)]
-    fn new(o: Vec3, d: Vec3) -> Ray4 {
-        let inv = Vec3::ONE / d;
-        let near = |a: usize| if inv[a] >= 0.0 { a } else { a + 3 };
-        let far = |a: usize| if inv[a] >= 0.0 { a + 3 } else { a };
-        Ray4 {
-            o: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
-            inv_d: [Vec4::splat(inv.x), Vec4::splat(inv.y), Vec4::splat(inv.z)],
-            near: [near(0), near(1), near(2)],
-            far: [far(0), far(1), far(2)],
-        }
-    }
-
-    /// Entry distances of the four child boxes and the mask of those entered within
-    /// [0, t_max). Empty boxes (min = +inf, max = -inf) are never entered; a NaN slab
-    /// distance (a ray in a slab plane, parallel to it) leaves that slab unconstrained.
-    #[inline(always)]
-    fn hit(&self, n: &WideNode, t_max: f32) -> (Vec4, u32) {
-        let b = &n.bounds;
-        let mut tmin = Vec4::ZERO;
-        let mut tmax = Vec4::splat(t_max);
-        for a in 0..3 {
-            let t0 = (Vec4::from_array(b[self.near[a]]) - self.o[a]) * self.inv_d[a];
-            let t1 = (Vec4::from_array(b[self.far[a]]) - self.o[a]) * self.inv_d[a];
-            tmin = t0.max(tmin);
-            tmax = t1.min(tmax);
-        }
-        // Robust slab test: widen the exit distance by 2γ₃ (pbrt-v4, §6.8.2).
-        let tmax = tmax * (1.0 + 2.0 * 3.0 * f32::EPSILON * 0.5);
-        let mask = tmin.cmple(tmax) & tmin.cmplt(Vec4::splat(t_max));
-        (tmin, mask.bitmask())
-    }
 }
 
 #[inline(always)]
@@ -595,16 +491,17 @@ impl Bvh {
         };
         build_into(root, 0, &mut bin);
         drop(prims);
-        let mut nodes = Vec::with_capacity(bin.len() / 3 + 1);
+        let mut nodes = Vec::with_capacity(bin.len() / (WIDTH - 1) + 1);
         let depth = if bin[0].count > 0 {
             let mut root = WideNode::EMPTY;
-            root.set_bounds(0, &bin[0]);
+            root.set_bounds(0, bin[0].min, bin[0].max);
             root.child[0] = child_ref(&bin, 0, &mut nodes, &mut 0);
             nodes.push(root);
             1
         } else {
             collapse(&bin, 0, &mut nodes).1
         };
+        debug_assert!(depth <= wide::MAX_DEPTH);
         Bvh {
             nodes,
             depth,
@@ -624,8 +521,8 @@ impl Bvh {
             let mut stack = vec![0u32];
             while let Some(i) = stack.pop() {
                 let node = &mut nodes[i as usize];
-                let mut interior = [u32::MAX; 4];
-                for slot in 0..4 {
+                let mut interior = [u32::MAX; WIDTH];
+                for slot in 0..WIDTH {
                     let c = node.child[slot];
                     if c == u32::MAX {
                         continue;
@@ -663,7 +560,7 @@ impl Bvh {
         t_max: f32,
         mut hit: F,
     ) -> f32 {
-        traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
+        wide::traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
             for slot in leaf_range(c) {
                 hit(slot, t_max);
             }
@@ -680,7 +577,7 @@ impl Bvh {
         t_max: f32,
         mut hit: F,
     ) -> bool {
-        any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
+        wide::any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
             leaf_range(c).any(|slot| hit(slot, t_max))
         })
     }
@@ -702,7 +599,7 @@ impl LeafBvh {
         t_max: f32,
         mut leaf: F,
     ) -> f32 {
-        traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
+        wide::traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
             leaf(c & !LEAF, t_max)
         })
     }
@@ -717,160 +614,9 @@ impl LeafBvh {
         t_max: f32,
         mut leaf: F,
     ) -> bool {
-        any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
+        wide::any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
             leaf(c & !LEAF, t_max)
         })
-    }
-}
-
-/// Closest-hit traversal over `nodes`; `leaf(child reference, t_max)`.
-#[inline(always)]
-fn traverse<F: FnMut(u32, &mut f32)>(
-    nodes: &[WideNode],
-    depth: u32,
-    o: Vec3,
-    d: Vec3,
-    t_max: f32,
-    leaf: F,
-) -> f32 {
-    if nodes.is_empty() {
-        return t_max;
-    }
-    if depth <= SMALL_DEPTH {
-        traverse_with::<SMALL_STACK, F>(nodes, o, d, t_max, leaf)
-    } else {
-        traverse_with::<STACK, F>(nodes, o, d, t_max, leaf)
-    }
-}
-
-#[inline(always)]
-fn traverse_with<const S: usize, F: FnMut(u32, &mut f32)>(
-    nodes: &[WideNode],
-    o: Vec3,
-    d: Vec3,
-    mut t_max: f32,
-    mut leaf: F,
-) -> f32 {
-    let r = Ray4::new(o, d);
-    // Uninitialised: zeroing the stack for every ray cost ~2.5 % of a render; every slot is
-    // written before it is read (slots below `sp` only).
-    let mut stack = [MaybeUninit::<(u32, f32)>::uninit(); S];
-    let mut sp = 0usize;
-    let mut idx = 0u32;
-    loop {
-        let node = &nodes[idx as usize];
-        let (tmin, mut mask) = r.hit(node, t_max);
-        let tmin = tmin.to_array();
-        // The nearest child entered is visited next without a trip through the stack (a single
-        // child is the common case); the others are pushed so that the nearest ends on top,
-        // and among equal distances the later slot.
-        let mut next = None;
-        let base = sp;
-        if mask != 0 {
-            let i = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let mut best = (node.child[i], tmin[i]);
-            while mask != 0 {
-                let i = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let mut e = (node.child[i], tmin[i]);
-                if !(best.1 < e.1) {
-                    std::mem::swap(&mut best, &mut e);
-                }
-                // `e` is the farther of the two: insert it into this node's pushed entries.
-                let mut j = sp;
-                // SAFETY: slots below `sp` were written.
-                while j > base && unsafe { stack[j - 1].assume_init() }.1 < e.1 {
-                    stack[j] = stack[j - 1];
-                    j -= 1;
-                }
-                stack[j] = MaybeUninit::new(e);
-                sp += 1;
-            }
-            next = Some(best.0);
-        }
-        // Leaves are intersected at once; then pop, skipping entries that the closer hits
-        // found since have made irrelevant.
-        loop {
-            let c = match next.take() {
-                Some(c) => c,
-                None => {
-                    if sp == 0 {
-                        return t_max;
-                    }
-                    sp -= 1;
-                    // SAFETY: slots below the old `sp` were written.
-                    let (c, t) = unsafe { stack[sp].assume_init() };
-                    if !(t < t_max) {
-                        continue;
-                    }
-                    c
-                }
-            };
-            if c & LEAF != 0 {
-                leaf(c, &mut t_max);
-            } else {
-                idx = c;
-                break;
-            }
-        }
-    }
-}
-
-/// Any-hit traversal over `nodes`; `leaf(child reference, t_max)` returns true on a hit.
-#[inline(always)]
-fn any_hit<F: FnMut(u32, f32) -> bool>(
-    nodes: &[WideNode],
-    depth: u32,
-    o: Vec3,
-    d: Vec3,
-    t_max: f32,
-    leaf: F,
-) -> bool {
-    if nodes.is_empty() {
-        return false;
-    }
-    if depth <= SMALL_DEPTH {
-        any_hit_with::<SMALL_STACK, F>(nodes, o, d, t_max, leaf)
-    } else {
-        any_hit_with::<STACK, F>(nodes, o, d, t_max, leaf)
-    }
-}
-
-#[inline(always)]
-fn any_hit_with<const S: usize, F: FnMut(u32, f32) -> bool>(
-    nodes: &[WideNode],
-    o: Vec3,
-    d: Vec3,
-    t_max: f32,
-    mut leaf: F,
-) -> bool {
-    let r = Ray4::new(o, d);
-    let mut stack = [MaybeUninit::<u32>::uninit(); S];
-    let mut sp = 0usize;
-    let mut idx = 0u32;
-    loop {
-        let node = &nodes[idx as usize];
-        let (_, mut mask) = r.hit(node, t_max);
-        while mask != 0 {
-            let i = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let c = node.child[i];
-            if c & LEAF != 0 {
-                if leaf(c, t_max) {
-                    return true;
-                }
-            } else {
-                stack[sp] = MaybeUninit::new(c);
-                sp += 1;
-            }
-        }
-        if sp == 0 {
-            return false;
-        }
-        sp -= 1;
-        // SAFETY: slots below the old `sp` were written.
-        idx = unsafe { stack[sp].assume_init() };
     }
 }
 
