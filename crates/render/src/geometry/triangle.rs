@@ -176,18 +176,7 @@ impl TriangleHit4 {
     /// The nearest hit lane (the lowest lane among equal distances), with its hit.
     #[inline]
     pub fn nearest(&self) -> Option<(usize, TriangleHit)> {
-        if self.mask == 0 {
-            return None;
-        }
-        let mut lane = self.mask.trailing_zeros() as usize;
-        let mut rest = self.mask & (self.mask - 1);
-        while rest != 0 {
-            let i = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
-            if self.t[i] < self.t[lane] {
-                lane = i;
-            }
-        }
+        let lane = nearest_lane(self.mask, &self.t.to_array())?;
         Some((
             lane,
             TriangleHit {
@@ -196,6 +185,25 @@ impl TriangleHit4 {
             },
         ))
     }
+}
+
+/// Among the lanes set in `mask`, the one with the smallest `t`, the lowest lane among equal
+/// distances (the order in which sequential tests would have accepted them).
+#[inline]
+pub(super) fn nearest_lane(mask: u32, t: &[f32]) -> Option<usize> {
+    if mask == 0 {
+        return None;
+    }
+    let mut lane = mask.trailing_zeros() as usize;
+    let mut rest = mask & (mask - 1);
+    while rest != 0 {
+        let i = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        if t[i] < t[lane] {
+            lane = i;
+        }
+    }
+    Some(lane)
 }
 
 /// Intersects four triangles at once within (0, t_max), with the same arithmetic as

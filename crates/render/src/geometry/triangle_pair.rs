@@ -7,7 +7,9 @@
 //! with the same `t_max` hits it, at the same distance and barycentrics. Where AVX is not
 //! compiled in, the two blocks go through [`intersect_triangle4`] one after the other.
 
-use super::triangle::{intersect_triangle4, Triangle4, TriangleHit, TriangleHit4, WatertightRay};
+use super::triangle::{
+    intersect_triangle4, nearest_lane, Triangle4, TriangleHit, TriangleHit4, WatertightRay,
+};
 
 /// Result of [`intersect_triangle4x2`]: lanes 0–3 are the first block's, 4–7 the second's.
 #[derive(Clone, Copy, Debug)]
@@ -42,18 +44,7 @@ impl TriangleHit8 {
     /// The nearest hit lane (the lowest lane among equal distances), with its hit.
     #[inline]
     pub fn nearest(&self) -> Option<(usize, TriangleHit)> {
-        if self.mask == 0 {
-            return None;
-        }
-        let mut lane = self.mask.trailing_zeros() as usize;
-        let mut rest = self.mask & (self.mask - 1);
-        while rest != 0 {
-            let i = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
-            if self.t[i] < self.t[lane] {
-                lane = i;
-            }
-        }
+        let lane = nearest_lane(self.mask, &self.t)?;
         Some((
             lane,
             TriangleHit {
