@@ -258,13 +258,9 @@ impl Block {
         let [x0, y0, x1, y1] = [x0, y0, x1, y1].map(|v| unsafe { v.to_int_unchecked::<i32>() });
         let value = Vec4::new(rgb[0], rgb[1], rgb[2], 1.0);
         if x0 == x1 && y0 == y1 {
-            // One pixel (the box filter's usual case): the same arithmetic as `splat`, without
-            // its rows and slices.
-            let (dx, dy) = (x0 as f32 - p.x, y0 as f32 - p.y);
-            let (wx, wy) = match *filter {
-                Filter::Box { radius } => (box_weight(dx, radius), box_weight(dy, radius)),
-                _ => (filter.eval(dx), filter.eval(dy)),
-            };
+            // One pixel (the box filter's usual case): `splat`'s arithmetic with rows of one,
+            // without its slices.
+            let ([wx], [wy]) = filter.eval_rows::<1>(IVec2::new(x0, y0), p);
             let i = y0 as usize * self.size.x as usize + x0 as usize;
             if let Some(px) = self.data.get_mut(i) {
                 *px += (value * wx) * wy;

@@ -101,6 +101,11 @@ impl Shape {
         }
     }
 
+    /// Bounds of the whole shape (world space, or group space for a group member).
+    pub fn bounds(&self) -> Aabb {
+        (0..self.primitive_count()).fold(Aabb::EMPTY, |b, i| b.union(&self.primitive_bounds(i)))
+    }
+
     /// Total surface area.
     pub fn area(&self) -> f32 {
         match &self.geometry {

@@ -90,13 +90,13 @@ fn is_sealed_by(
     {
         return false;
     }
-    let b = shape_bounds(shape);
+    let b = shape.bounds();
     let shapes_apart = shapes.iter().enumerate().all(|(i, other)| {
-        i == s as usize || layout.in_group[i] || !passable(other) || apart(&shape_bounds(other), &b)
+        i == s as usize || layout.in_group[i] || !passable(other) || apart(&other.bounds(), &b)
     });
     let instances_apart = layout.instance_bounds.iter().all(|ib| apart(ib, &b));
     let lights_outside = lights.iter().all(|l| match l {
-        Light::Area { shape: ls, .. } => apart(&shape_bounds(&shapes[*ls as usize]), &b),
+        Light::Area { shape: ls, .. } => apart(&shapes[*ls as usize].bounds(), &b),
         Light::Point { position, .. } | Light::Spot { position, .. } => {
             apart(&Aabb::from_point(*position), &b)
         }
@@ -116,11 +116,6 @@ fn is_closed(g: &Geometry) -> bool {
         // Disks and open cylinders enclose nothing.
         Geometry::Disk(_) | Geometry::Cylinder(_) => false,
     }
-}
-
-/// World bounds of a shape (outside groups: in world space).
-fn shape_bounds(s: &Shape) -> Aabb {
-    (0..s.primitive_count()).fold(Aabb::EMPTY, |b, i| b.union(&s.primitive_bounds(i)))
 }
 
 /// True when boxes `a` and `b` are separated along some axis by more than [`MARGIN`] of the
