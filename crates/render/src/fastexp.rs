@@ -123,6 +123,25 @@ pub fn cos_sin_quarter(a: f32) -> (f32, f32) {
     (cos, sin)
 }
 
+/// (sin 2πu, cos 2πu) for u ∈ [0, 1] (a fraction of a full turn, as sampling routines have it),
+/// within 2 ulp: u is split exactly into a quarter turn k/4 and a remainder r with |r| ≤ 1/8
+/// (Sterbenz: u − k/4 is exact), [`cos_sin_quarter`] gives the remainder's angle 2πr and the
+/// quadrant swaps and negates. Cheaper than libm's `sincosf`, and more accurate near the
+/// quadrant boundaries, where libm's argument 2π·u has already been rounded.
+#[inline(always)]
+pub fn sin_cos_turn(u: f32) -> (f32, f32) {
+    let k = (4.0 * u).round();
+    let r = u - 0.25 * k;
+    let (c, s) = cos_sin_quarter(std::f32::consts::TAU * r);
+    // Rotation by k quarter turns (k = 4 is a full turn).
+    match (k as i32) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -240,5 +259,29 @@ mod tests {
         let got = exp4(glam::Vec4::new(f32::NAN, 1.0, -f32::NAN, -200.0)).to_array();
         assert!(got[0].is_nan() && got[2].is_nan());
         assert_eq!([got[1], got[3]], [exp_f32(1.0), 0.0]);
+    }
+
+    /// `sin_cos_turn` against the exact sin and cos of 2πu over [0, 1]: within 2 ulp of the
+    /// exact value, or 2⁻²⁴ absolutely where the value is near zero (as any f32 rounding of
+    /// the angle would give).
+    #[test]
+    fn sin_cos_turn_is_within_2_ulp() {
+        let mut worst = 0.0f64;
+        let n = 2_000_000;
+        for k in 0..=n {
+            let u = (k as f64 / n as f64) as f32;
+            for u in [u, f32::from_bits(u.to_bits().wrapping_add(1)).min(1.0)] {
+                let (s, c) = sin_cos_turn(u);
+                let (es, ec) = (std::f64::consts::TAU * u as f64).sin_cos();
+                for (g, e) in [(s, es), (c, ec)] {
+                    let spacing = (e.abs().max(1.0 / 16_777_216.0) as f32) * f32::EPSILON;
+                    worst = worst.max((g as f64 - e).abs() / spacing as f64);
+                }
+            }
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        assert_eq!(sin_cos_turn(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos_turn(0.25), (1.0, -0.0));
+        println!("sin_cos_turn: worst error {worst:.3} ulp");
     }
 }

@@ -163,7 +163,7 @@ impl MicrofacetDistribution {
                 };
                 let t2 = vh.cross(t1);
                 let r = u.x.sqrt();
-                let (sp, cp) = (2.0 * PI * u.y).sin_cos();
+                let (sp, cp) = crate::fastexp::sin_cos_turn(u.y);
                 let p1 = r * cp;
                 let s = 0.5 * (1.0 + vh.z);
                 let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * r * sp;
@@ -200,7 +200,7 @@ impl MicrofacetDistribution {
     /// Samples a normal with density D(m) cos θm (all normals, Walter et al. 2007, eqs. 28, 35),
     /// the azimuth from the anisotropic marginal tan φ = (α_v/α_u) tan 2πu.
     pub fn sample_all(&self, u: Vec2) -> Vec3 {
-        let (s, c) = (2.0 * PI * u.y).sin_cos();
+        let (s, c) = crate::fastexp::sin_cos_turn(u.y);
         let phi = (self.alpha_v * s).atan2(self.alpha_u * c);
         let (sp, cp) = phi.sin_cos();
         let alpha2 = 1.0 / ((cp / self.alpha_u).powi(2) + (sp / self.alpha_v).powi(2));

@@ -376,9 +376,15 @@ pub struct ShadedBsdf<'a> {
 
 impl ShadedBsdf<'_> {
     /// See [`Bsdf::is_smooth`].
-    #[inline]
+    #[inline(always)]
     pub fn is_smooth(&self) -> bool {
-        self.bsdf.is_smooth()
+        // The common cases answered here, where it is inlined into every path vertex; the
+        // recursive match (wrappers) is a call.
+        match self.bsdf {
+            Bsdf::Diffuse { .. } => true,
+            Bsdf::Null => false,
+            b => b.is_smooth(),
+        }
     }
 
     /// See [`Bsdf::has_delta_lobe`].

@@ -204,7 +204,7 @@ impl Gtr1 {
 
     /// Inverts the CDF of D cos: cos²θ = (1 − α^{2(1−u)}) / (1 − α²) (Burley 2012, B.2, eq. 5).
     fn sample(&self, u: Vec2) -> Vec3 {
-        let (sp, cp) = (2.0 * PI * u.x).sin_cos();
+        let (sp, cp) = crate::fastexp::sin_cos_turn(u.x);
         let cos2 = (1.0 - self.alpha2.powf(1.0 - u.y)) / (1.0 - self.alpha2);
         let (s, c) = ((1.0 - cos2).max(0.0).sqrt(), cos2.max(0.0).sqrt());
         Vec3::new(cp * s, sp * s, c)

@@ -77,6 +77,19 @@ pub fn intersect_triangle4x2(
     }
 }
 
+/// The pair test of a ray through an edge or vertex: each block's four-wide test. Out of line,
+/// so that the inlined fast path keeps its loaded vertices in registers instead of saving them
+/// for this rare case.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+#[cold]
+#[inline(never)]
+fn on_edge_pair(r: &WatertightRay, a: &Triangle4, b: &Triangle4, t_max: f32) -> TriangleHit8 {
+    TriangleHit8::from_halves(
+        &intersect_triangle4(r, a, t_max),
+        &intersect_triangle4(r, b, t_max),
+    )
+}
+
 #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
 mod avx {
     use super::*;
@@ -130,10 +143,7 @@ mod avx {
         );
         if _mm256_movemask_ps(on_edge) != 0 {
             // The four-wide test sends such a block through the scalar test: do the same.
-            return TriangleHit8::from_halves(
-                &intersect_triangle4(r, a, t_max),
-                &intersect_triangle4(r, b, t_max),
-            );
+            return on_edge_pair(r, a, b, t_max);
         }
         let mixed = _mm256_and_ps(
             _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_min_ps(_mm256_min_ps(u, v), w), zero),

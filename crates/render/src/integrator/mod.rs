@@ -263,7 +263,7 @@ struct Mis {
 /// Radiance the lights emit towards a ray that hit an emitting shape or left the scene,
 /// weighted by MIS against light sampling from `prev_p`; `mis` is None for camera rays and
 /// delta lobes (no MIS).
-#[inline]
+#[inline(always)]
 fn emitted(
     scene: &Scene,
     ray: &Ray,

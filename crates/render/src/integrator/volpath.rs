@@ -117,8 +117,9 @@ enum Scatterer<'a> {
 fn segment_rng(u: f32, ray: &Ray) -> Pcg32 {
     let o = ray.o.to_array().map(|c| c.to_bits() as u64);
     let d = ray.d.to_array().map(|c| c.to_bits() as u64);
+    // The six 32-bit coordinates packed into three words: half the mixing rounds.
     Pcg32::new(
-        hash(&[o[0], o[1], o[2], d[0], d[1], d[2]]),
+        hash(&[o[0] | o[1] << 32, o[2] | d[0] << 32, d[1] | d[2] << 32]),
         u.to_bits() as u64,
     )
 }
@@ -614,6 +615,7 @@ fn emission(
 /// 0.95 (Mitsuba 3's probability) and always otherwise — Mitsuba's q = min(·, 0.95) would also
 /// play roulette at full throughput, and over the long random walks of a bright medium (where
 /// β barely decays) that makes β grow as 0.95⁻ⁿ, giving fireflies. Returns whether to go on.
+#[inline(always)]
 fn russian_roulette(
     beta: &mut SampledSpectrum,
     r_u: SampledSpectrum,

@@ -174,7 +174,7 @@ impl Medium {
             }
             let mut t = seg.t_min;
             loop {
-                let dt = -(1.0 - u).max(f32::MIN_POSITIVE).ln() / sm.0[0];
+                let dt = -fastexp::ln_f32((1.0 - u).max(f32::MIN_POSITIVE)) / sm.0[0];
                 u = rng.uniform();
                 if t + dt >= seg.t_max {
                     *t_maj *= fastexp::exp(-sm * (seg.t_max - t));
@@ -255,7 +255,7 @@ pub fn homogeneous_t_maj(
     let mut t = 0.0f32;
     loop {
         // Free-flight distance with the hero's σt (pbrt-v4 eq. 14.2 inverted: t = −ln(1−u)/σ).
-        let dt = -(1.0 - u).max(f32::MIN_POSITIVE).ln() / sm.0[0];
+        let dt = -fastexp::ln_f32((1.0 - u).max(f32::MIN_POSITIVE)) / sm.0[0];
         u = rng.uniform();
         if t + dt >= t_max {
             return fastexp::exp(-sm * (t_max - t));

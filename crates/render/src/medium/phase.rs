@@ -171,7 +171,7 @@ fn scattering_cosines(wo: Vec3, wi: Vec3) -> (f32, f32) {
 fn scatter_direction(d: Vec3, x: f32, y: f32, u_phi: f32) -> Vec3 {
     let sin_theta = (x * y).max(0.0).sqrt();
     let cos_theta = 0.5 * (y - x);
-    let (sin_phi, cos_phi) = (2.0 * PI * u_phi).sin_cos();
+    let (sin_phi, cos_phi) = crate::fastexp::sin_cos_turn(u_phi);
     let local = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
     Frame::from_normal(d).to_world(local).normalize()
 }
