@@ -149,15 +149,17 @@ impl Shape {
         };
         let w = p - r;
         let dist2 = w.length_squared();
-        let dist = dist2.sqrt();
-        let cos = n.dot(w).abs() / dist;
-        if dist2 == 0.0 || cos == 0.0 {
+        let nw = n.dot(w).abs();
+        if dist2 == 0.0 || nw == 0.0 {
             return None;
         }
+        let dist = dist2.sqrt();
+        // dist² / (cos θ · A) with cos θ = |n·w| / dist, as two quotients that need not wait
+        // for each other (light sampling is one long dependency chain).
         Some(ShapeSample {
             p,
             n,
-            pdf: dist2 / (cos * self.area()),
+            pdf: (dist2 / self.area()) * (dist / nw),
             dist,
         })
     }

@@ -42,7 +42,20 @@ pub struct TriangleMesh {
     /// Face and shading normals are negated.
     pub flip_normals: bool,
     area_distribution: Option<Distribution1D>,
+    /// Set by [`Self::prepare_sampling`] when the mesh is one flat parallelogram.
+    parallelogram: Option<Parallelogram>,
     total_area: f32,
+}
+
+/// A mesh of two triangles forming a parallelogram (Mitsuba's `rectangle`, or any flat quad of
+/// that shape): the points o + x·e1 + y·e2 for (x, y) ∈ [0, 1]², facing `n` (unit, flipped
+/// with `flip_normals`). Area sampling then needs no choice of triangle and no square root.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Parallelogram {
+    o: Vec3,
+    e1: Vec3,
+    e2: Vec3,
+    n: Vec3,
 }
 
 impl TriangleMesh {
@@ -92,6 +105,7 @@ impl TriangleMesh {
             colors: None,
             flip_normals,
             area_distribution: None,
+            parallelogram: None,
             total_area: 0.0,
         };
         mesh.total_area = (0..mesh.indices.len()).map(|i| mesh.triangle_area(i)).sum();
@@ -182,7 +196,43 @@ impl TriangleMesh {
                 .map(|i| self.triangle_area(i))
                 .collect();
             self.area_distribution = Some(Distribution1D::new(&areas));
+            self.parallelogram = self.find_parallelogram();
         }
+    }
+
+    /// The parallelogram this mesh is, if it is two triangles that share an edge (by vertex
+    /// index) as the diagonal of a parallelogram and face the same way.
+    fn find_parallelogram(&self) -> Option<Parallelogram> {
+        let &[t0, t1] = self.indices.as_slice() else {
+            return None;
+        };
+        let shared: Vec<u32> = t0.iter().copied().filter(|v| t1.contains(v)).collect();
+        let (&[s0, s1], Some(&a), Some(&b)) = (
+            shared.as_slice(),
+            t0.iter().find(|v| !t1.contains(v)),
+            t1.iter().find(|v| !t0.contains(v)),
+        ) else {
+            return None;
+        };
+        let p = |i: u32| self.positions[i as usize];
+        let (o, e1, e2) = (p(a), p(s0) - p(a), p(s1) - p(a));
+        // The diagonals bisect each other: the fourth vertex is o + e1 + e2 (up to rounding).
+        let scale = e1.length() + e2.length();
+        if !(scale > 0.0) || (p(s0) + p(s1) - p(a) - p(b)).length() > 1e-5 * scale {
+            return None;
+        }
+        let face = |[x, y, z]: [Vec3; 3]| (y - x).cross(z - x);
+        let (n0, n1) = (face(self.triangle(0)), face(self.triangle(1)));
+        if !(n0.dot(n1) > 0.0) {
+            return None;
+        }
+        let n = n0.try_normalize()?;
+        Some(Parallelogram {
+            o,
+            e1,
+            e2,
+            n: if self.flip_normals { -n } else { n },
+        })
     }
 
     /// Surface data at barycentric coordinates `b` of triangle `i`.
@@ -238,6 +288,10 @@ impl TriangleMesh {
     /// light sampling does not need. [`Self::prepare_sampling`] must have been called.
     #[inline]
     pub fn sample_position(&self, u: Vec2) -> (Vec3, Vec3) {
+        if let Some(q) = &self.parallelogram {
+            // Uniform over the parallelogram, as Mitsuba 3 samples its `rectangle`.
+            return (q.o + u.x * q.e1 + u.y * q.e2, q.n);
+        }
         let dist = self
             .area_distribution
             .as_ref()
@@ -279,6 +333,66 @@ mod tests {
             flip_normals,
         )
         .unwrap()
+    }
+
+    /// A rectangle (Mitsuba's, under a shearing transform: a parallelogram) is sampled as
+    /// one parallelogram, uniformly: χ² over a 6 × 6 grid of its (x, y) parameterisation, each
+    /// point on the mesh plane with the face normal. A kite of two triangles is not a
+    /// parallelogram, and neither are two triangles facing opposite ways.
+    #[test]
+    fn parallelograms_are_sampled_uniformly() {
+        let (p, _, _, idx) = crate::shape::rectangle_vertices();
+        let t = Transform::new(glam::Mat4::from_cols_array(&[
+            2.0, 0.0, 0.0, 0.0, 0.5, 1.0, 0.3, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 2.0, 3.0, 1.0,
+        ]))
+        .unwrap();
+        let mut m = TriangleMesh::new(p.clone(), vec![], vec![], idx.clone(), &t, true).unwrap();
+        m.prepare_sampling();
+        let q = m.parallelogram.expect("a parallelogram");
+        let n_face = (m.positions[1] - m.positions[0])
+            .cross(m.positions[2] - m.positions[0])
+            .normalize();
+        assert!((q.n + n_face).length() < 1e-6, "flipped face normal");
+        let mut counts = [0u32; 36];
+        let mut rng = crate::sampler::Pcg32::new(4, 1);
+        let n = 360_000;
+        // (x, y) of a point in the parallelogram's frame, by least squares on e1, e2.
+        let (g11, g12, g22) = (q.e1.dot(q.e1), q.e1.dot(q.e2), q.e2.dot(q.e2));
+        let det = g11 * g22 - g12 * g12;
+        for _ in 0..n {
+            let (x, nrm) = m.sample_position(Vec2::new(rng.uniform(), rng.uniform()));
+            assert_eq!(nrm, q.n);
+            let d = x - q.o;
+            assert!(d.dot(q.n).abs() < 1e-5, "off the plane");
+            let (b1, b2) = (d.dot(q.e1), d.dot(q.e2));
+            let (a, b) = ((g22 * b1 - g12 * b2) / det, (g11 * b2 - g12 * b1) / det);
+            let cell = |v: f32| ((v * 6.0) as usize).min(5);
+            counts[cell(a) * 6 + cell(b)] += 1;
+        }
+        let expected = n as f64 / 36.0;
+        let chi2: f64 = counts
+            .iter()
+            .map(|&c| (c as f64 - expected).powi(2) / expected)
+            .sum();
+        // 35 degrees of freedom: p = 1e-4 at χ² ≈ 72.
+        assert!(chi2 < 72.0, "chi2 {chi2}");
+
+        let kite = vec![Vec3::ZERO, Vec3::X, Vec3::new(1.5, 1.5, 0.0), Vec3::Y];
+        let mut m =
+            TriangleMesh::new(kite, vec![], vec![], idx, &Transform::default(), false).unwrap();
+        m.prepare_sampling();
+        assert!(m.parallelogram.is_none(), "kite");
+        let mut m = TriangleMesh::new(
+            p,
+            vec![],
+            vec![],
+            vec![[0, 1, 2], [0, 3, 2]],
+            &Transform::default(),
+            false,
+        )
+        .unwrap();
+        m.prepare_sampling();
+        assert!(m.parallelogram.is_none(), "opposite faces");
     }
 
     const OUTWARD: [[u32; 3]; 4] = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];

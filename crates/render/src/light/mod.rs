@@ -348,13 +348,11 @@ impl Light {
             Light::Area { shape, radiance } => {
                 let ShapeSample { p, n, pdf, dist } = shapes[*shape as usize].sample_from(r, u)?;
                 let w = p - r;
-                if dist == 0.0 || !(pdf > 0.0) || !pdf.is_finite() {
+                // The light faces away (tested on w, not on w / dist, so as not to wait for it).
+                if dist == 0.0 || !(pdf > 0.0) || !pdf.is_finite() || n.dot(w) >= 0.0 {
                     return None;
                 }
                 let wi = w / dist;
-                if n.dot(-wi) <= 0.0 {
-                    return None;
-                }
                 Some(LightSample {
                     wi,
                     dist,
