@@ -459,9 +459,16 @@ impl Scene {
             sp.dpdu = t.vector(sp.dpdu);
             sp.dpdv = t.vector(sp.dpdv);
         }
+        // A flat-shaded triangle's ∂p/∂u lies in its plane already.
+        let flat = instance.is_none()
+            && matches!(&shape.geometry, Geometry::Mesh(m) if m.normals.is_empty());
         SurfaceInteraction {
             sp,
-            frame: Frame::from_normal_and_tangent(sp.ns, sp.dpdu),
+            frame: if flat {
+                Frame::from_normal_and_planar_tangent(sp.ns, sp.dpdu)
+            } else {
+                Frame::from_normal_and_tangent(sp.ns, sp.dpdu)
+            },
             shape: hit.shape,
             prim: if matches!(shape.geometry, Geometry::Mesh(_)) {
                 hit.prim

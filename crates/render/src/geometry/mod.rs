@@ -159,6 +159,23 @@ impl Frame {
         let t = Vec3::new(b, sign + n.y * n.y * a, -n.y);
         Self { s, t, n }
     }
+    /// [`Self::from_normal_and_tangent`] for a `dpdu` already in the tangent plane up to
+    /// rounding (∂p/∂u of a flat triangle, whose shading normal is its face normal): only
+    /// normalised, so that the tangent need not wait for the normal (a hit's surface data is a
+    /// dependency chain that every later step of a path waits on). `dpdu` = 0: any frame.
+    #[inline]
+    pub fn from_normal_and_planar_tangent(n: Vec3, dpdu: Vec3) -> Self {
+        let len2 = dpdu.length_squared();
+        if !(len2 > 1e-30) {
+            return Self::from_normal(n);
+        }
+        let s = dpdu / len2.sqrt();
+        Self {
+            s,
+            t: n.cross(s),
+            n,
+        }
+    }
     /// A frame around `n` whose first tangent follows `dpdu` projected onto the tangent plane
     /// (Gram–Schmidt, as Mitsuba's shading frame); any frame when `dpdu` is (nearly) normal.
     #[inline]
