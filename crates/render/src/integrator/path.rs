@@ -38,9 +38,18 @@ pub(super) fn li(
         let bsdf = scene.bsdf_at(&si);
         let wo = si.frame.to_local(-ray.d);
 
-        // Next-event estimation (the same sample dimensions whatever happens).
+        // The same sample dimensions whatever happens: light, then BSDF and roulette.
         let u_light = sampler.next_1d();
         let u_pos = sampler.next_2d();
+        let u_lobe = sampler.next_1d();
+        let u_dir = sampler.next_2d();
+        let u_rr = sampler.next_1d();
+        // The BSDF is sampled before next-event estimation, which does not depend on it (nor it
+        // on that), so that the processor can work on the light sample and the shadow ray
+        // while the sampled direction's long chain of arithmetic completes.
+        let bs = bsdf.sample(wo, u_lobe, u_dir, wl, TransportMode::Radiance);
+
+        // Next-event estimation.
         if bsdf.is_smooth() {
             if let Some((_, ls)) = scene.sample_light(si.sp.p, u_light, u_pos, wl) {
                 let wi = si.frame.to_local(ls.wi);
@@ -60,11 +69,8 @@ pub(super) fn li(
             }
         }
 
-        // BSDF sampling.
-        let u_lobe = sampler.next_1d();
-        let u_dir = sampler.next_2d();
-        let u_rr = sampler.next_1d();
-        let Some(bs) = bsdf.sample(wo, u_lobe, u_dir, wl, TransportMode::Radiance) else {
+        // Continue with the BSDF sample.
+        let Some(bs) = bs else {
             break;
         };
         throughput *= bs.weight;

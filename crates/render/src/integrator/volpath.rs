@@ -26,7 +26,7 @@ use crate::nested::InteriorList;
 use crate::sampler::{hash, Pcg32, Sampler};
 use crate::scene::{Scene, SurfaceInteraction};
 use crate::spectrum::{SampledSpectrum, SampledWavelengths};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// Parameters of the `volpath` integrator (Mitsuba's names).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -268,14 +268,12 @@ fn sample_ld(
     medium: Option<u32>,
     interior: &InteriorList,
     wl: &SampledWavelengths,
-    sampler: &mut Sampler,
+    (u_light, u_pos): (f32, Vec2),
     rng: &mut Pcg32,
     beta: SampledSpectrum,
     r_p: SampledSpectrum,
     cache: &mut CoefficientCache,
 ) -> SampledSpectrum {
-    let u_light = sampler.next_1d();
-    let u_pos = sampler.next_2d();
     let p = match scatterer {
         Scatterer::Surface { si, .. } => si.sp.p,
         Scatterer::Medium { p, .. } => p,
@@ -412,30 +410,31 @@ pub(super) fn li(
                     // Mitsuba's `sample_emitters="false"`: no light sampling here; the light
                     // that phase sampling then reaches counts in full, as after a delta lobe.
                     let nee = med.samples_emitters();
-                    if nee && sealed {
-                        // Every shadow ray from here ends on the medium's blocking boundary
-                        // (crate::medium::sealed): light sampling would add exactly zero. Its
-                        // two sampler dimensions are still drawn so that the rest of the path,
-                        // and so the image, stays the same. (Its ratio-tracking numbers come
-                        // from `rng`, which this segment no longer uses.)
-                        sampler.next_1d();
-                        sampler.next_2d();
-                    } else if nee {
+                    let u_nee = nee.then(|| (sampler.next_1d(), sampler.next_2d()));
+                    let u_phase = sampler.next_2d();
+                    // Sampled before light sampling, which does not depend on it, so that the
+                    // two overlap in the processor (as in `path`).
+                    let ps = phase.sample(wo, u_phase, &wl_now);
+                    // In a sealed medium every shadow ray ends on the medium's blocking
+                    // boundary (crate::medium::sealed): light sampling would add exactly zero.
+                    // Its two sampler dimensions are still drawn, above, so that the rest of the
+                    // path, and so the image, stays the same. (Its ratio-tracking numbers come
+                    // from `rng`, which this segment no longer uses.)
+                    if let (Some(u_nee), false) = (u_nee, sealed) {
                         l += sample_ld(
                             scene,
                             Scatterer::Medium { phase, p: ev.p, wo },
                             medium,
                             &interior,
                             &wl_now,
-                            sampler,
+                            u_nee,
                             rng,
                             beta,
                             r_u,
                             &mut cache,
                         );
                     }
-                    let u_phase = sampler.next_2d();
-                    let Some(ps) = phase.sample(wo, u_phase, &wl_now) else {
+                    let Some(ps) = ps else {
                         terminated = true;
                         return false;
                     };
@@ -538,8 +537,16 @@ pub(super) fn li(
             break;
         }
         let wo_local = si.frame.to_local(-ray.d);
-        if bsdf.is_smooth() {
+        let smooth = bsdf.is_smooth();
+        let u_nee = smooth.then(|| {
             let u = sampler.next_1d();
+            (u, (sampler.next_1d(), sampler.next_2d()))
+        });
+        let u_lobe = sampler.next_1d();
+        let u_dir = sampler.next_2d();
+        // Sampled before light sampling, which does not depend on it (as in `path`).
+        let bs = bsdf.sample(wo_local, u_lobe, u_dir, wl, TransportMode::Radiance);
+        if let Some((u, u_ld)) = u_nee {
             let mut rng = segment_rng(u, &ray);
             l += sample_ld(
                 scene,
@@ -551,16 +558,14 @@ pub(super) fn li(
                 medium,
                 &interior,
                 wl,
-                sampler,
+                u_ld,
                 &mut rng,
                 beta,
                 r_u,
                 &mut cache,
             );
         }
-        let u_lobe = sampler.next_1d();
-        let u_dir = sampler.next_2d();
-        let Some(bs) = bsdf.sample(wo_local, u_lobe, u_dir, wl, TransportMode::Radiance) else {
+        let Some(bs) = bs else {
             break;
         };
         beta *= bs.weight;
