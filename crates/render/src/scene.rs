@@ -202,6 +202,9 @@ pub struct Scene {
     groups: Vec<Accel>,
     primitive_count: usize,
     light_distribution: Distribution1D,
+    /// Per shape: the triangle frames of a flat-shaded mesh outside groups
+    /// ([`crate::geometry::TriangleMesh::flat_frames`]); empty otherwise.
+    flat_frames: Vec<Vec<Frame>>,
 }
 
 impl Scene {
@@ -322,6 +325,14 @@ impl Scene {
             .filter(|(_, l)| l.is_infinite())
             .map(|(i, _)| i as u32)
             .collect();
+        let flat_frames = shapes
+            .iter()
+            .zip(&in_group)
+            .map(|(s, &g)| match &s.geometry {
+                Geometry::Mesh(m) if !g => m.flat_frames(),
+                _ => Vec::new(),
+            })
+            .collect();
         Ok(Self {
             shapes,
             bsdfs,
@@ -338,6 +349,7 @@ impl Scene {
             groups: group_accels,
             primitive_count,
             light_distribution,
+            flat_frames,
         })
     }
 
@@ -444,11 +456,17 @@ impl Scene {
         if let Some(inst) = instance {
             p = inst.to_world.inv.transform_point3(p);
         }
-        let mut sp = match &shape.geometry {
-            Geometry::Mesh(m) => m.surface_point(hit.prim as usize, hit.b),
-            Geometry::Sphere(s) => s.surface_point(p),
-            Geometry::Disk(k) => k.surface_point(p),
-            Geometry::Cylinder(c) => c.surface_point(p),
+        // A flat-shaded triangle's frame, when the scene keeps it.
+        let flat = match instance {
+            None => self.flat_frames[hit.shape as usize].get(hit.prim as usize),
+            Some(_) => None,
+        };
+        let mut sp = match (&shape.geometry, flat) {
+            (Geometry::Mesh(m), Some(f)) => m.surface_point_flat(hit.prim as usize, hit.b, f.n),
+            (Geometry::Mesh(m), None) => m.surface_point(hit.prim as usize, hit.b),
+            (Geometry::Sphere(s), _) => s.surface_point(p),
+            (Geometry::Disk(k), _) => k.surface_point(p),
+            (Geometry::Cylinder(c), _) => c.surface_point(p),
         };
         if let Some(inst) = instance {
             // Group space → world: normals by the inverse transpose, as Mitsuba's instance.
@@ -459,15 +477,11 @@ impl Scene {
             sp.dpdu = t.vector(sp.dpdu);
             sp.dpdv = t.vector(sp.dpdv);
         }
-        // A flat-shaded triangle's ∂p/∂u lies in its plane already.
-        let flat = instance.is_none()
-            && matches!(&shape.geometry, Geometry::Mesh(m) if m.normals.is_empty());
         SurfaceInteraction {
             sp,
-            frame: if flat {
-                Frame::from_normal_and_planar_tangent(sp.ns, sp.dpdu)
-            } else {
-                Frame::from_normal_and_tangent(sp.ns, sp.dpdu)
+            frame: match flat {
+                Some(f) => *f,
+                None => Frame::from_normal_and_tangent(sp.ns, sp.dpdu),
             },
             shape: hit.shape,
             prim: if matches!(shape.geometry, Geometry::Mesh(_)) {

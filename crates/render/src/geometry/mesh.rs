@@ -1,6 +1,6 @@
 //! Triangle meshes with optional per-vertex shading normals and texture coordinates.
 
-use super::{Aabb, SurfacePoint, Transform};
+use super::{Aabb, Frame, SurfacePoint, Transform};
 use crate::sampling::{uniform_triangle, Distribution1D};
 use glam::{Vec2, Vec3};
 
@@ -239,18 +239,52 @@ impl TriangleMesh {
     pub fn surface_point(&self, i: usize, b: [f32; 3]) -> SurfacePoint {
         let [ia, ib, ic] = self.indices[i].map(|v| v as usize);
         let (pa, pb, pc) = (self.positions[ia], self.positions[ib], self.positions[ic]);
-        let p = b[0] * pa + b[1] * pb + b[2] * pc;
-        let mut n = (pb - pa).cross(pc - pa).normalize_or(Vec3::Z);
-        let mut ns = if self.normals.is_empty() {
+        let n = (pb - pa).cross(pc - pa).normalize_or(Vec3::Z);
+        let ns = if self.normals.is_empty() {
             n
         } else {
             let s = b[0] * self.normals[ia] + b[1] * self.normals[ib] + b[2] * self.normals[ic];
             s.try_normalize().unwrap_or(n)
         };
-        if self.flip_normals {
-            n = -n;
-            ns = -ns;
+        let (n, ns) = if self.flip_normals {
+            (-n, -ns)
+        } else {
+            (n, ns)
+        };
+        self.surface_point_with(i, b, n, ns)
+    }
+
+    /// [`Self::surface_point`] of a flat-shaded mesh (no per-vertex normals) whose triangle
+    /// `i` has the unit normal `n` (flipped with `flip_normals`) of [`Self::flat_frames`].
+    #[inline]
+    pub fn surface_point_flat(&self, i: usize, b: [f32; 3], n: Vec3) -> SurfacePoint {
+        self.surface_point_with(i, b, n, n)
+    }
+
+    /// The frames of a flat-shaded mesh's triangles: around each unit face normal (flipped
+    /// with `flip_normals`), the first tangent along ∂p/∂u as [`Frame::from_normal_and_planar_tangent`]
+    /// builds it at a hit. Empty for a mesh with per-vertex normals. A scene keeps these so that
+    /// a hit's frame is a lookup, not the square roots and divisions that every later step of
+    /// a path would wait for.
+    pub fn flat_frames(&self) -> Vec<Frame> {
+        if !self.normals.is_empty() {
+            return Vec::new();
         }
+        (0..self.indices.len())
+            .map(|i| {
+                let sp = self.surface_point(i, [1.0 / 3.0; 3]);
+                Frame::from_normal_and_planar_tangent(sp.ns, sp.dpdu)
+            })
+            .collect()
+    }
+
+    /// Position, uv and ∂p/∂(u, v) at barycentric coordinates `b` of triangle `i`, with the
+    /// given normals.
+    #[inline]
+    fn surface_point_with(&self, i: usize, b: [f32; 3], n: Vec3, ns: Vec3) -> SurfacePoint {
+        let [ia, ib, ic] = self.indices[i].map(|v| v as usize);
+        let (pa, pb, pc) = (self.positions[ia], self.positions[ib], self.positions[ic]);
+        let p = b[0] * pa + b[1] * pb + b[2] * pc;
         let uv = if self.uvs.is_empty() {
             Vec2::new(b[1], b[2])
         } else {
