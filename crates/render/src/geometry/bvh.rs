@@ -591,7 +591,7 @@ impl LeafBvh {
 
     /// Closest-hit traversal. `leaf(payload, t_max)` intersects the primitives of a leaf, and
     /// on a hit closer than `*t_max` lowers `*t_max`; children are visited near-first.
-    #[inline]
+    #[inline(always)]
     pub fn traverse<F: FnMut(u32, &mut f32)>(
         &self,
         o: Vec3,

@@ -25,25 +25,21 @@ impl WatertightRay {
     /// Precomputes the shear for a ray with origin `o` and direction `d`.
     #[inline]
     pub fn new(o: Vec3, d: Vec3) -> Self {
+        // kz: the dominant axis (the first of equals, x before y before z); kx, ky the next two
+        // in cyclic order, swapped when d points down kz to keep the winding. Chosen by table
+        // and the coordinates gathered by a permute, in registers: indexing d by a variable
+        // sent it through memory, where its reload waited on a failed store forwarding.
+        const KZ: [usize; 8] = [2, 2, 2, 0, 1, 2, 1, 0];
+        const KXY: [(usize, usize); 6] = [(1, 2), (2, 1), (2, 0), (0, 2), (0, 1), (1, 0)];
         let a = d.abs();
-        let kz = if a.x > a.y {
-            if a.x > a.z {
-                0
-            } else {
-                2
-            }
-        } else if a.y > a.z {
-            1
-        } else {
-            2
-        };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
-        let sz = 1.0 / d[kz];
-        let (sx, sy) = (-d[kx] * sz, -d[ky] * sz);
+        let kz =
+            KZ[(a.x > a.y) as usize | ((a.x > a.z) as usize) << 1 | ((a.y > a.z) as usize) << 2];
+        let dz = permute(d, [kz; 3])[0];
+        let (kx, ky) = KXY[2 * kz + (dz < 0.0) as usize];
+        let [dx, dy, dz] = permute(d, [kx, ky, kz]);
+        let sz = 1.0 / dz;
+        let (sx, sy) = (-dx * sz, -dy * sz);
+        let [ox, oy, oz] = permute(o, [kx, ky, kz]);
         Self {
             o,
             kx,
@@ -52,9 +48,31 @@ impl WatertightRay {
             sx,
             sy,
             sz,
-            o4: [Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz])],
+            o4: [Vec4::splat(ox), Vec4::splat(oy), Vec4::splat(oz)],
             s4: [Vec4::splat(sx), Vec4::splat(sy), Vec4::splat(sz)],
         }
+    }
+}
+
+/// The coordinates `k` of `v` (each index below 3), gathered in registers.
+#[inline(always)]
+fn permute(v: Vec3, k: [usize; 3]) -> [f32; 3] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    {
+        use std::arch::x86_64::{_mm_permutevar_ps, _mm_setr_epi32};
+        // SAFETY: AVX is enabled at compile time; vpermilps reads lanes 0–3 only.
+        let p = unsafe {
+            _mm_permutevar_ps(
+                v.extend(0.0).into(),
+                _mm_setr_epi32(k[0] as i32, k[1] as i32, k[2] as i32, 3),
+            )
+        };
+        Vec4::from(p).truncate().to_array()
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    {
+        let a = v.to_array();
+        [a[k[0]], a[k[1]], a[k[2]]]
     }
 }
 
