@@ -310,13 +310,8 @@ impl Block {
                     return;
                 };
                 let row: &mut [Vec4; N] = row.try_into().expect("a slice of length N");
-                // Lane by lane rather than as Vec4 (the same multiply and add per float), so
-                // that the compiler may join neighbouring pixels into wider registers.
-                for (px, c) in row.iter_mut().zip(&columns) {
-                    let (p, c): (&mut [f32; 4], &[f32; 4]) = (px.as_mut(), c.as_ref());
-                    for k in 0..4 {
-                        p[k] += c[k] * wyj;
-                    }
+                for (px, &c) in row.iter_mut().zip(&columns) {
+                    *px += c * wyj;
                 }
             }
             return;
