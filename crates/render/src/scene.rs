@@ -9,8 +9,8 @@
 
 use crate::bsdf::{Bsdf, ShadedBsdf};
 use crate::geometry::{
-    intersect_triangle4, intersect_triangle4x2, offset_ray_origin, Aabb, Bvh, Frame, LeafBvh, Ray,
-    SurfacePoint, Transform, Triangle4, WatertightRay,
+    intersect_triangle4, intersect_triangle4x2, offset_ray_origin, Aabb, Bvh, Frame, LeafBvh,
+    Leaves, Ray, SurfacePoint, Transform, Triangle4, WatertightRay,
 };
 use crate::light::{Light, LightSample, SceneSphere};
 use crate::medium::sealed::{sealed_media, SceneLayout};
@@ -567,6 +567,66 @@ impl Scene {
     }
 }
 
+/// The leaf test of [`Accel::intersect`], inlined into the traversal loop (as a closure it
+/// was a call, whose saved and reloaded registers cost a few percent of a render).
+struct ClosestLeaves<'a> {
+    accel: &'a Accel,
+    scene: &'a Scene,
+    wr: WatertightRay,
+    o: Vec3,
+    d: Vec3,
+    /// (block, lane, barycentrics) of the closest triangle or analytic hit so far.
+    best: Option<(usize, usize, [f32; 3])>,
+    /// Or the closest hit inside an instance.
+    best_instance: Option<Hit>,
+}
+
+impl Leaves for ClosestLeaves<'_> {
+    #[inline(always)]
+    fn visit(&mut self, payload: u32, t_max: &mut f32) {
+        let (first, tri, analytic) = leaf_blocks(payload);
+        let blocks = &self.accel.blocks;
+        // Blocks two at a time (eight lanes in one 256-bit test), an odd one alone.
+        let mut b = first;
+        while b + 1 < first + tri {
+            let (ta, tb) = (&blocks[b], &blocks[b + 1]);
+            if let Some((lane, h)) = intersect_triangle4x2(&self.wr, ta, tb, *t_max).nearest() {
+                *t_max = h.t;
+                self.best = Some((b + lane / 4, lane % 4, h.b));
+                self.best_instance = None;
+            }
+            b += 2;
+        }
+        if b < first + tri {
+            if let Some((lane, h)) = intersect_triangle4(&self.wr, &blocks[b], *t_max).nearest() {
+                *t_max = h.t;
+                self.best = Some((b, lane, h.b));
+                self.best_instance = None;
+            }
+        }
+        for b in first + tri..first + tri + analytic {
+            let p = self.accel.block_prims[b][0];
+            if p.index == INSTANCE {
+                if let Some(h) = self
+                    .scene
+                    .intersect_instance(p.shape, self.o, self.d, *t_max)
+                {
+                    *t_max = h.t;
+                    self.best_instance = Some(h);
+                    self.best = None;
+                }
+            } else if let Some(t) = self
+                .scene
+                .intersect_analytic(p.shape, self.o, self.d, *t_max)
+            {
+                *t_max = t;
+                self.best = Some((b, 0, [0.0; 3]));
+                self.best_instance = None;
+            }
+        }
+    }
+}
+
 /// The primitives of `shapes` (by index) and their bounds.
 fn shape_prims(shapes: &[Shape], which: impl Iterator<Item = u32>) -> (Vec<Prim>, Vec<Aabb>) {
     let (mut prims, mut bounds) = (Vec::new(), Vec::new());
@@ -652,51 +712,20 @@ impl Accel {
     /// Closest hit along o + t·d within (0, t_max); instances are traced through their groups.
     #[inline(always)]
     fn intersect(&self, scene: &Scene, o: Vec3, d: Vec3, t_max: f32) -> Option<Hit> {
-        let wr = WatertightRay::new(o, d);
-        // (block, lane, barycentrics) of the closest triangle or analytic hit so far, or the
-        // hit inside an instance.
-        let mut best: Option<(usize, usize, [f32; 3])> = None;
-        let mut best_instance: Option<Hit> = None;
-        let t = self.bvh.traverse(o, d, t_max, |payload, t_max| {
-            let (first, tri, analytic) = leaf_blocks(payload);
-            // Blocks two at a time (eight lanes in one 256-bit test), an odd one alone.
-            let mut b = first;
-            while b + 1 < first + tri {
-                let (ta, tb) = (&self.blocks[b], &self.blocks[b + 1]);
-                if let Some((lane, h)) = intersect_triangle4x2(&wr, ta, tb, *t_max).nearest() {
-                    *t_max = h.t;
-                    best = Some((b + lane / 4, lane % 4, h.b));
-                    best_instance = None;
-                }
-                b += 2;
-            }
-            if b < first + tri {
-                if let Some((lane, h)) = intersect_triangle4(&wr, &self.blocks[b], *t_max).nearest()
-                {
-                    *t_max = h.t;
-                    best = Some((b, lane, h.b));
-                    best_instance = None;
-                }
-            }
-            for b in first + tri..first + tri + analytic {
-                let p = self.block_prims[b][0];
-                if p.index == INSTANCE {
-                    if let Some(h) = scene.intersect_instance(p.shape, o, d, *t_max) {
-                        *t_max = h.t;
-                        best_instance = Some(h);
-                        best = None;
-                    }
-                } else if let Some(t) = scene.intersect_analytic(p.shape, o, d, *t_max) {
-                    *t_max = t;
-                    best = Some((b, 0, [0.0; 3]));
-                    best_instance = None;
-                }
-            }
-        });
-        if best_instance.is_some() {
-            return best_instance;
+        let mut leaves = ClosestLeaves {
+            accel: self,
+            scene,
+            wr: WatertightRay::new(o, d),
+            o,
+            d,
+            best: None,
+            best_instance: None,
+        };
+        let t = self.bvh.traverse_leaves(o, d, t_max, &mut leaves);
+        if leaves.best_instance.is_some() {
+            return leaves.best_instance;
         }
-        best.map(|(b, lane, bary)| {
+        leaves.best.map(|(b, lane, bary)| {
             let p = self.block_prims[b][lane];
             Hit {
                 t,

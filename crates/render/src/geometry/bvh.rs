@@ -560,11 +560,12 @@ impl Bvh {
         t_max: f32,
         mut hit: F,
     ) -> f32 {
-        wide::traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
+        let mut leaf = FnLeaves(|c, t_max: &mut f32| {
             for slot in leaf_range(c) {
                 hit(slot, t_max);
             }
-        })
+        });
+        wide::traverse(&self.nodes, self.depth, o, d, t_max, &mut leaf)
     }
 
     /// Any-hit traversal: `hit(slot, t_max)` returns true when the primitive blocks the ray,
@@ -583,6 +584,23 @@ impl Bvh {
     }
 }
 
+/// The leaf test of a closest-hit traversal: `visit(payload, t_max)` intersects the primitives
+/// of the leaf with that payload and lowers `*t_max` on a closer hit.
+pub trait Leaves {
+    /// Tests one leaf.
+    fn visit(&mut self, payload: u32, t_max: &mut f32);
+}
+
+/// A closure as [`Leaves`].
+struct FnLeaves<F>(F);
+
+impl<F: FnMut(u32, &mut f32)> Leaves for FnLeaves<F> {
+    #[inline]
+    fn visit(&mut self, payload: u32, t_max: &mut f32) {
+        (self.0)(payload, t_max)
+    }
+}
+
 impl LeafBvh {
     /// Bounds of everything in the hierarchy.
     pub fn bounds(&self) -> Aabb {
@@ -592,16 +610,15 @@ impl LeafBvh {
     /// Closest-hit traversal. `leaf(payload, t_max)` intersects the primitives of a leaf, and
     /// on a hit closer than `*t_max` lowers `*t_max`; children are visited near-first.
     #[inline(always)]
-    pub fn traverse<F: FnMut(u32, &mut f32)>(
-        &self,
-        o: Vec3,
-        d: Vec3,
-        t_max: f32,
-        mut leaf: F,
-    ) -> f32 {
-        wide::traverse(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
-            leaf(c & !LEAF, t_max)
-        })
+    pub fn traverse<F: FnMut(u32, &mut f32)>(&self, o: Vec3, d: Vec3, t_max: f32, leaf: F) -> f32 {
+        self.traverse_leaves(o, d, t_max, &mut FnLeaves(leaf))
+    }
+
+    /// [`Self::traverse`] with the leaf test given as [`Leaves`], whose `visit` the traversal
+    /// loop inlines when it is `#[inline(always)]` (a closure of that size is called).
+    #[inline(always)]
+    pub fn traverse_leaves<L: Leaves>(&self, o: Vec3, d: Vec3, t_max: f32, leaf: &mut L) -> f32 {
+        wide::traverse(&self.nodes, self.depth, o, d, t_max, leaf)
     }
 
     /// Any-hit traversal: `leaf(payload, t_max)` returns true when a primitive of the leaf

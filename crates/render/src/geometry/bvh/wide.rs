@@ -270,34 +270,34 @@ const SMALL_DEPTH: u32 = (SMALL_STACK as u32 - 1) / (WIDTH as u32 - 1);
 pub(super) const MAX_DEPTH: u32 = super::MAX_BINARY_DEPTH;
 const STACK: usize = (WIDTH - 1) * MAX_DEPTH as usize + 1;
 
-/// Closest-hit traversal over `nodes` (`depth` levels); `leaf(child reference, t_max)`
+/// Closest-hit traversal over `nodes` (`depth` levels); `leaf.visit(child reference, t_max)`
 /// intersects a leaf and lowers `t_max` on a closer hit.
 #[inline(always)]
-pub(super) fn traverse<F: FnMut(u32, &mut f32)>(
+pub(super) fn traverse<L: super::Leaves>(
     nodes: &[WideNode],
     depth: u32,
     o: Vec3,
     d: Vec3,
     t_max: f32,
-    leaf: F,
+    leaf: &mut L,
 ) -> f32 {
     if nodes.is_empty() {
         return t_max;
     }
     if depth <= SMALL_DEPTH {
-        traverse_with::<SMALL_STACK, F>(nodes, o, d, t_max, leaf)
+        traverse_with::<SMALL_STACK, L>(nodes, o, d, t_max, leaf)
     } else {
-        traverse_with::<STACK, F>(nodes, o, d, t_max, leaf)
+        traverse_with::<STACK, L>(nodes, o, d, t_max, leaf)
     }
 }
 
 #[inline(always)]
-fn traverse_with<const S: usize, F: FnMut(u32, &mut f32)>(
+fn traverse_with<const S: usize, L: super::Leaves>(
     nodes: &[WideNode],
     o: Vec3,
     d: Vec3,
     mut t_max: f32,
-    mut leaf: F,
+    leaf: &mut L,
 ) -> f32 {
     let r = Ray8::new(o, d);
     // Uninitialised: zeroing the stack for every ray cost ~2.5 % of a render; every slot is
@@ -355,7 +355,7 @@ fn traverse_with<const S: usize, F: FnMut(u32, &mut f32)>(
                 }
             };
             if c & LEAF != 0 {
-                leaf(c, &mut t_max);
+                leaf.visit(c & !LEAF, &mut t_max);
             } else {
                 idx = c;
                 break;
