@@ -9,8 +9,8 @@
 
 use crate::bsdf::{Bsdf, ShadedBsdf};
 use crate::geometry::{
-    intersect_triangle4, intersect_triangle4x2, offset_ray_origin, Aabb, Bvh, Frame, LeafBvh,
-    Leaves, Ray, SurfacePoint, Transform, Triangle4, WatertightRay,
+    intersect_triangle4, intersect_triangle4x2, offset_ray_origin, Aabb, Blockers, Bvh, Frame,
+    LeafBvh, Leaves, Ray, SurfacePoint, Transform, Triangle4, WatertightRay,
 };
 use crate::light::{Light, LightSample, SceneSphere};
 use crate::medium::sealed::{sealed_media, SceneLayout};
@@ -627,6 +627,42 @@ impl Leaves for ClosestLeaves<'_> {
     }
 }
 
+/// The leaf test of [`Accel::occluded`], inlined into the traversal loop as
+/// [`ClosestLeaves`] is.
+struct ShadowLeaves<'a> {
+    accel: &'a Accel,
+    scene: &'a Scene,
+    wr: WatertightRay,
+    o: Vec3,
+    d: Vec3,
+}
+
+impl Blockers for ShadowLeaves<'_> {
+    #[inline(always)]
+    fn blocks(&mut self, payload: u32, t_max: f32) -> bool {
+        let (first, tri, analytic) = leaf_blocks(payload);
+        let (blocks, wr) = (&self.accel.blocks, &self.wr);
+        let end = first + tri;
+        let pairs = (first..end - tri % 2)
+            .step_by(2)
+            .any(|b| intersect_triangle4x2(wr, &blocks[b], &blocks[b + 1], t_max).mask != 0);
+        pairs
+            || (tri % 2 == 1 && intersect_triangle4(wr, &blocks[end - 1], t_max).mask != 0)
+            || (first + tri..first + tri + analytic).any(|b| {
+                let p = self.accel.block_prims[b][0];
+                let (scene, o, d) = (self.scene, self.o, self.d);
+                if p.index == INSTANCE {
+                    let inst = &scene.instances[p.shape as usize];
+                    let lo = inst.to_world.inv.transform_point3(o);
+                    let ld = inst.to_world.inv.transform_vector3(d);
+                    scene.groups[inst.group as usize].occluded(scene, lo, ld, t_max)
+                } else {
+                    scene.intersect_analytic(p.shape, o, d, t_max).is_some()
+                }
+            })
+    }
+}
+
 /// The primitives of `shapes` (by index) and their bounds.
 fn shape_prims(shapes: &[Shape], which: impl Iterator<Item = u32>) -> (Vec<Prim>, Vec<Aabb>) {
     let (mut prims, mut bounds) = (Vec::new(), Vec::new());
@@ -740,27 +776,13 @@ impl Accel {
     /// True when something blocks o + t·d within (0, t_max).
     #[inline]
     fn occluded(&self, scene: &Scene, o: Vec3, d: Vec3, t_max: f32) -> bool {
-        let wr = WatertightRay::new(o, d);
-        self.bvh.any_hit(o, d, t_max, |payload, t_max| {
-            let (first, tri, analytic) = leaf_blocks(payload);
-            let end = first + tri;
-            let pairs = (first..end - tri % 2).step_by(2).any(|b| {
-                intersect_triangle4x2(&wr, &self.blocks[b], &self.blocks[b + 1], t_max).mask != 0
-            });
-            pairs
-                || (tri % 2 == 1
-                    && intersect_triangle4(&wr, &self.blocks[end - 1], t_max).mask != 0)
-                || (first + tri..first + tri + analytic).any(|b| {
-                    let p = self.block_prims[b][0];
-                    if p.index == INSTANCE {
-                        let inst = &scene.instances[p.shape as usize];
-                        let lo = inst.to_world.inv.transform_point3(o);
-                        let ld = inst.to_world.inv.transform_vector3(d);
-                        scene.groups[inst.group as usize].occluded(scene, lo, ld, t_max)
-                    } else {
-                        scene.intersect_analytic(p.shape, o, d, t_max).is_some()
-                    }
-                })
-        })
+        let mut leaves = ShadowLeaves {
+            accel: self,
+            scene,
+            wr: WatertightRay::new(o, d),
+            o,
+            d,
+        };
+        self.bvh.any_hit_leaves(o, d, t_max, &mut leaves)
     }
 }

@@ -578,9 +578,8 @@ impl Bvh {
         t_max: f32,
         mut hit: F,
     ) -> bool {
-        wide::any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
-            leaf_range(c).any(|slot| hit(slot, t_max))
-        })
+        let mut leaf = FnBlockers(|c, t_max| leaf_range(c).any(|slot| hit(slot, t_max)));
+        wide::any_hit(&self.nodes, self.depth, o, d, t_max, &mut leaf)
     }
 }
 
@@ -589,6 +588,23 @@ impl Bvh {
 pub trait Leaves {
     /// Tests one leaf.
     fn visit(&mut self, payload: u32, t_max: &mut f32);
+}
+
+/// The leaf test of an any-hit traversal: `blocks(payload, t_max)` is true when a primitive
+/// of the leaf with that payload blocks the ray within (0, t_max).
+pub trait Blockers {
+    /// Tests one leaf.
+    fn blocks(&mut self, payload: u32, t_max: f32) -> bool;
+}
+
+/// A closure as [`Blockers`].
+struct FnBlockers<F>(F);
+
+impl<F: FnMut(u32, f32) -> bool> Blockers for FnBlockers<F> {
+    #[inline]
+    fn blocks(&mut self, payload: u32, t_max: f32) -> bool {
+        (self.0)(payload, t_max)
+    }
 }
 
 /// A closure as [`Leaves`].
@@ -629,11 +645,16 @@ impl LeafBvh {
         o: Vec3,
         d: Vec3,
         t_max: f32,
-        mut leaf: F,
+        leaf: F,
     ) -> bool {
-        wide::any_hit(&self.nodes, self.depth, o, d, t_max, |c, t_max| {
-            leaf(c & !LEAF, t_max)
-        })
+        self.any_hit_leaves(o, d, t_max, &mut FnBlockers(leaf))
+    }
+
+    /// [`Self::any_hit`] with the leaf test given as [`Blockers`] (inlined into the traversal
+    /// loop when its `blocks` is `#[inline(always)]`).
+    #[inline(always)]
+    pub fn any_hit_leaves<B: Blockers>(&self, o: Vec3, d: Vec3, t_max: f32, leaf: &mut B) -> bool {
+        wide::any_hit(&self.nodes, self.depth, o, d, t_max, leaf)
     }
 }
 

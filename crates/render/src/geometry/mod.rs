@@ -8,7 +8,7 @@ mod sphere;
 mod triangle;
 mod triangle_pair;
 
-pub use bvh::{Bvh, BvhNode, LeafBvh, Leaves};
+pub use bvh::{Blockers, Bvh, BvhNode, LeafBvh, Leaves};
 pub use cylinder::{Cylinder, CylinderError};
 pub use disk::Disk;
 pub use mesh::{MeshError, TriangleMesh};

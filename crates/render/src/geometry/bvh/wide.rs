@@ -364,34 +364,34 @@ fn traverse_with<const S: usize, L: super::Leaves>(
     }
 }
 
-/// Any-hit traversal over `nodes` (`depth` levels); `leaf(child reference, t_max)` returns
-/// true on a hit, which ends the traversal.
+/// Any-hit traversal over `nodes` (`depth` levels); `leaf.blocks(child reference, t_max)`
+/// returns true on a hit, which ends the traversal.
 #[inline(always)]
-pub(super) fn any_hit<F: FnMut(u32, f32) -> bool>(
+pub(super) fn any_hit<B: super::Blockers>(
     nodes: &[WideNode],
     depth: u32,
     o: Vec3,
     d: Vec3,
     t_max: f32,
-    leaf: F,
+    leaf: &mut B,
 ) -> bool {
     if nodes.is_empty() {
         return false;
     }
     if depth <= SMALL_DEPTH {
-        any_hit_with::<SMALL_STACK, F>(nodes, o, d, t_max, leaf)
+        any_hit_with::<SMALL_STACK, B>(nodes, o, d, t_max, leaf)
     } else {
-        any_hit_with::<STACK, F>(nodes, o, d, t_max, leaf)
+        any_hit_with::<STACK, B>(nodes, o, d, t_max, leaf)
     }
 }
 
 #[inline(always)]
-fn any_hit_with<const S: usize, F: FnMut(u32, f32) -> bool>(
+fn any_hit_with<const S: usize, B: super::Blockers>(
     nodes: &[WideNode],
     o: Vec3,
     d: Vec3,
     t_max: f32,
-    mut leaf: F,
+    leaf: &mut B,
 ) -> bool {
     let r = Ray8::new(o, d);
     let mut stack = [MaybeUninit::<u32>::uninit(); S];
@@ -405,7 +405,7 @@ fn any_hit_with<const S: usize, F: FnMut(u32, f32) -> bool>(
             mask &= mask - 1;
             let c = node.child[i];
             if c & LEAF != 0 {
-                if leaf(c, t_max) {
+                if leaf.blocks(c & !LEAF, t_max) {
                     return true;
                 }
             } else {
