@@ -30,6 +30,10 @@ on top of the comparison renders) and the minimum, the least disturbed run, is u
   * turbid: (spp - spp/4) * pixels / (min t(spp) - min t(spp/4)), t being the wall time of the
     whole CLI process; the difference removes start-up (parse, mesh load, BVH build, EXR write)
     the same way. The rate including start-up, spp*pixels / min t(spp), is shown too.
+  * --rounds K (K > 1) adds K-1 interleaved timing rounds after the comparison, each one
+    Mitsuba scalar_spectral render followed by turbid's two: the speed of a shared virtual
+    machine drifts by tens of percent over minutes, and without interleaving a slow spell
+    can fall on one renderer only. Every round's times enter the minima above.
 
 Outputs go to bench/out/<scene>/ (gitignored): EXRs (linear sRGB, float32), PNG previews, a
 block-z-score PNG, and bench/out/results.json + bench/out/report.txt.
@@ -259,6 +263,11 @@ def fmt3(v, f="{:+.3%}"):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="*", default=DEFAULT_SCENES, help="scene names in tests/scenes (default: %(default)s)")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="interleaved timing rounds after the comparison: each renders Mitsuba "
+                         "scalar_spectral once, then turbid at spp and spp/4; every time enters the "
+                         "minimum, so that a slow spell of a shared machine does not fall on one "
+                         "renderer only (default %(default)s: no extra rounds)")
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--turbid", default=os.path.join(REPO, "target", "release", "turbid"))
@@ -389,6 +398,39 @@ def main():
                     f"(per channel {fmt3(bt['frac_over_3sigma_per_channel'], '{:.2%}')}, allowed "
                     f"{args.max_outliers:.0%}); mean z {fmt3(bt['mean_z_per_channel'], '{:+.3f}')}, "
                     f"mean z^2 {bt['mean_z2']:.2f} [{'pass' if bt['pass'] else 'FAIL'}]")
+                if args.rounds > 1:
+                    os.makedirs(os.path.join(outdir, "rounds"), exist_ok=True)
+                    for _ in range(args.rounds - 1):
+                        _, extra_res = mitsuba_render("scalar_spectral", scene_path, args.spp, [0],
+                                                      args.threads, os.path.join(outdir, "rounds"))
+                        ts["renders"] += extra_res["renders"]
+                        dt, _, cpu = turbid_render(args.turbid, scene_path, args.spp, 0, args.threads,
+                                                   os.path.join(outdir, "turbid_timing.exr"))
+                        t_full.append(dt)
+                        c_full.append(cpu)
+                        dt, _, cpu = turbid_render(args.turbid, scene_path, spp_lo, 2, args.threads,
+                                                   os.path.join(outdir, "turbid_timing_lo.exr"))
+                        t_lows.append(dt)
+                        c_lows.append(cpu)
+                    best = min(ts["renders"], key=lambda x: x["seconds"])
+                    ts["render_s"] = best["seconds"]
+                    ts["render_cpu_s"] = min(x["cpu_seconds"] for x in ts["renders"])
+                    ts["samples_per_s"] = px / ts["render_s"]
+                    ts["samples_per_cpu_s"] = px / ts["render_cpu_s"]
+                    dt = min(t_full) - min(t_lows)
+                    rate = (args.spp - spp_lo) * w * h / dt if dt > 0 else float("nan")
+                    dc = min(c_full) - min(c_lows)
+                    rate_cpu = (args.spp - spp_lo) * w * h / dc if dc > 0 else float("nan")
+                    r["turbid"].update({"wall_s": t_full, "wall_s_low_spp": t_lows, "samples_per_s": rate,
+                                        "cpu_s": c_full, "cpu_s_low_spp": c_lows,
+                                        "samples_per_cpu_s": rate_cpu})
+                    say(f"  after {args.rounds - 1} interleaved round(s): mitsuba scalar_spectral "
+                        + ", ".join(f"{x['seconds']:.2f}" for x in ts["renders"])
+                        + f" s -> {ts['samples_per_s'] / 1e6:.3f} M samples/s "
+                        f"({ts['samples_per_cpu_s'] / 1e6:.3f} per CPU-s); turbid wall "
+                        + ", ".join(f"{x:.2f}" for x in t_full) + f" s ({spp_lo} spp: "
+                        + ", ".join(f"{x:.2f}" for x in t_lows) + f" s) -> {rate / 1e6:.3f} M samples/s "
+                        f"({rate_cpu / 1e6:.3f} per CPU-s)")
                 ratio_s = rate / ts["samples_per_s"]
                 r["speed_ratio_vs_scalar"] = ratio_s
                 r["cpu_ratio_vs_scalar"] = rate_cpu / ts["samples_per_cpu_s"]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Mitsuba 3 peer comparison for turbid (issue 2). Run from anywhere:
-#     bench/mitsuba/run.sh [scene ...] [--spp N] [--threads N] [--no-llvm] [--mitsuba-only]
+#     bench/mitsuba/run.sh [scene ...] [--spp N] [--threads N] [--repeat R] [--rounds K] [--no-llvm]
+#                          [--mitsuba-only] [--turbid BINARY]
 # Scenes are tests/scenes/<name>.xml (default: cbox bunny spheres); results in bench/out/.
 #
 # What it sets up (idempotently; each step is skipped when already satisfied):
