@@ -26,16 +26,24 @@ impl WatertightRay {
     #[inline]
     pub fn new(o: Vec3, d: Vec3) -> Self {
         // kz: the dominant axis (the first of equals, x before y before z); kx, ky the next two
-        // in cyclic order, swapped when d points down kz to keep the winding. Chosen by table
-        // and the coordinates gathered by a permute, in registers: indexing d by a variable
-        // sent it through memory, where its reload waited on a failed store forwarding.
-        const KZ: [usize; 8] = [2, 2, 2, 0, 1, 2, 1, 0];
-        const KXY: [(usize, usize); 6] = [(1, 2), (2, 1), (2, 0), (0, 2), (0, 1), (1, 0)];
+        // in cyclic order, swapped when d points down kz to keep the winding. All by integer
+        // arithmetic, and the coordinates gathered by a permute, in registers: indexing d by a
+        // variable sent it through memory, where its reload waited on a failed store forwarding,
+        // and the axis is a coin toss for bounce rays, so branches on it mispredict.
         let a = d.abs();
-        let kz =
-            KZ[(a.x > a.y) as usize | ((a.x > a.z) as usize) << 1 | ((a.y > a.z) as usize) << 2];
-        let dz = permute(d, [kz; 3])[0];
-        let (kx, ky) = KXY[2 * kz + (dz < 0.0) as usize];
+        let (x_gt_y, x_gt_z, y_gt_z) = (
+            (a.x > a.y) as usize,
+            (a.x > a.z) as usize,
+            (a.y > a.z) as usize,
+        );
+        let kz = x_gt_y * (2 - 2 * x_gt_z) + (1 - x_gt_y) * (2 - y_gt_z);
+        let down = (d.cmplt(Vec3::ZERO).bitmask() as usize >> kz) & 1;
+        let (kx, ky) = (
+            kz + 1 - 3 * (kz == 2) as usize,
+            kz + 2 - 3 * (kz >= 1) as usize,
+        );
+        let swap = (kx ^ ky) & 0usize.wrapping_sub(down);
+        let (kx, ky) = (kx ^ swap, ky ^ swap);
         let [dx, dy, dz] = permute(d, [kx, ky, kz]);
         let sz = 1.0 / dz;
         let (sx, sy) = (-dx * sz, -dy * sz);
