@@ -121,6 +121,9 @@ pub enum Bsdf {
 
 impl Bsdf {
     /// True when the BSDF has a non-delta component (next-event estimation is worthwhile).
+    /// Inlined into every path vertex: the wrappers' arms recurse through
+    /// [`Self::wrapped_is_smooth`], a call, so that this function itself is not recursive.
+    #[inline(always)]
     pub fn is_smooth(&self) -> bool {
         match self {
             Bsdf::Diffuse { .. } => true,
@@ -133,11 +136,24 @@ impl Bsdf {
             Bsdf::RoughPlastic(b) => b.has_smooth_lobe(),
             Bsdf::Principled(b) => b.has_smooth_lobe(),
             Bsdf::Null => false,
+            Bsdf::TwoSided(_)
+            | Bsdf::Blend(_)
+            | Bsdf::Mask(_)
+            | Bsdf::BumpMap(_)
+            | Bsdf::NormalMap(_) => self.wrapped_is_smooth(),
+        }
+    }
+
+    /// [`Self::is_smooth`] of the wrappers, out of line.
+    #[inline(never)]
+    fn wrapped_is_smooth(&self) -> bool {
+        match self {
             Bsdf::TwoSided(b) => b.is_smooth(),
             Bsdf::Blend(b) => b.is_smooth(),
             Bsdf::Mask(b) => b.nested.is_smooth(),
             Bsdf::BumpMap(b) => b.nested.is_smooth(),
             Bsdf::NormalMap(b) => b.nested.is_smooth(),
+            _ => unreachable!("is_smooth answers the other variants itself"),
         }
     }
 
@@ -376,15 +392,9 @@ pub struct ShadedBsdf<'a> {
 
 impl ShadedBsdf<'_> {
     /// See [`Bsdf::is_smooth`].
-    #[inline(always)]
+    #[inline]
     pub fn is_smooth(&self) -> bool {
-        // The common cases answered here, where it is inlined into every path vertex; the
-        // recursive match (wrappers) is a call.
-        match self.bsdf {
-            Bsdf::Diffuse { .. } => true,
-            Bsdf::Null => false,
-            b => b.is_smooth(),
-        }
+        self.bsdf.is_smooth()
     }
 
     /// See [`Bsdf::has_delta_lobe`].

@@ -251,14 +251,16 @@ impl TriangleMesh {
         } else {
             (n, ns)
         };
-        self.surface_point_with(i, b, n, ns)
+        self.surface_point_with([ia, ib, ic], [pa, pb, pc], b, n, ns)
     }
 
     /// [`Self::surface_point`] of a flat-shaded mesh (no per-vertex normals) whose triangle
     /// `i` has the unit normal `n` (flipped with `flip_normals`) of [`Self::flat_frames`].
     #[inline]
     pub fn surface_point_flat(&self, i: usize, b: [f32; 3], n: Vec3) -> SurfacePoint {
-        self.surface_point_with(i, b, n, n)
+        let [ia, ib, ic] = self.indices[i].map(|v| v as usize);
+        let p = [self.positions[ia], self.positions[ib], self.positions[ic]];
+        self.surface_point_with([ia, ib, ic], p, b, n, n)
     }
 
     /// The frames of a flat-shaded mesh's triangles: around each unit face normal (flipped
@@ -278,12 +280,18 @@ impl TriangleMesh {
             .collect()
     }
 
-    /// Position, uv and ∂p/∂(u, v) at barycentric coordinates `b` of triangle `i`, with the
-    /// given normals.
-    #[inline]
-    fn surface_point_with(&self, i: usize, b: [f32; 3], n: Vec3, ns: Vec3) -> SurfacePoint {
-        let [ia, ib, ic] = self.indices[i].map(|v| v as usize);
-        let (pa, pb, pc) = (self.positions[ia], self.positions[ib], self.positions[ic]);
+    /// Position, uv and ∂p/∂(u, v) at barycentric coordinates `b` of the triangle with vertex
+    /// indices `[ia, ib, ic]` at positions `[pa, pb, pc]` (which the caller has loaded), with
+    /// the given normals. Always inlined, so that the vertex data stays in registers.
+    #[inline(always)]
+    fn surface_point_with(
+        &self,
+        [ia, ib, ic]: [usize; 3],
+        [pa, pb, pc]: [Vec3; 3],
+        b: [f32; 3],
+        n: Vec3,
+        ns: Vec3,
+    ) -> SurfacePoint {
         let p = b[0] * pa + b[1] * pb + b[2] * pc;
         let uv = if self.uvs.is_empty() {
             Vec2::new(b[1], b[2])

@@ -537,8 +537,7 @@ pub(super) fn li(
             break;
         }
         let wo_local = si.frame.to_local(-ray.d);
-        let smooth = bsdf.is_smooth();
-        let u_nee = smooth.then(|| {
+        let u_nee = bsdf.is_smooth().then(|| {
             let u = sampler.next_1d();
             (u, (sampler.next_1d(), sampler.next_2d()))
         });
