@@ -121,8 +121,8 @@ pub enum Bsdf {
 
 impl Bsdf {
     /// True when the BSDF has a non-delta component (next-event estimation is worthwhile).
-    /// Inlined into every path vertex: the wrappers' arms recurse through
-    /// [`Self::wrapped_is_smooth`], a call, so that this function itself is not recursive.
+    /// Inlined into every path vertex: the wrappers' arms recurse through an out-of-line
+    /// call, so that this function itself is not recursive.
     #[inline(always)]
     pub fn is_smooth(&self) -> bool {
         match self {
