@@ -1,7 +1,8 @@
-//! e^x, ln x and sin/cos in plain arithmetic, for the hot loops that need many of them: libm's
-//! `expf`, `logf` and `sincosf` are a call per value, these are straight-line code the compiler
-//! turns into SIMD (four wavelengths of a transmittance exp(−σ d), a row of Gaussian filter
-//! weights, the four wavelengths' inverse CDF) or inlines (the concentric disk's angle).
+//! e^x, ln x, sin/cos and the angles of uv maps (atan2, acos) in plain arithmetic, for the hot
+//! loops that need many of them: libm's `expf`, `logf`, `sincosf`, `atan2f` and `acosf` are a
+//! call per value, these are straight-line code the compiler turns into SIMD (four wavelengths
+//! of a transmittance exp(−σ d), a row of Gaussian filter weights, the four wavelengths' inverse
+//! CDF) or inlines (the concentric disk's angle, a sphere hit's uv).
 
 use crate::spectrum::SampledSpectrum;
 
@@ -139,6 +140,83 @@ pub fn sin_cos_turn(u: f32) -> (f32, f32) {
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
+    }
+}
+
+/// atan(a) for a ∈ [0, 1], within 2 ulp: Cephes' `atanf` (Moshier 1989), whose polynomial
+/// covers |a| ≤ tan(π/8); above that, atan a = π/4 + atan((a − 1)/(a + 1)).
+#[inline(always)]
+fn atan_unit(a: f32) -> f32 {
+    let high = a > std::f32::consts::FRAC_PI_8.tan();
+    let x = if high { (a - 1.0) / (a + 1.0) } else { a };
+    let z = x * x;
+    let p =
+        (((8.053_744_5e-2 * z - 1.387_768_6e-1) * z + 1.997_771_1e-1) * z - 3.333_294_9e-1) * z * x
+            + x;
+    if high {
+        std::f32::consts::FRAC_PI_4 + p
+    } else {
+        p
+    }
+}
+
+/// The angle of (x, y) as a fraction of a full turn in [0, 1): atan2(y, x)/2π, with the
+/// negative half-plane mapped to (½, 1), as Mitsuba's sphere, disk and cylinder uv have it.
+/// Within 1.5e-7 absolute of the exact value (measured 5.3e-8), from straight-line arithmetic instead
+/// of libm's `atan2f` call. (0, 0) gives 0, as atan2 does.
+#[inline(always)]
+pub fn atan2_turn(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = (ax.min(ay), ax.max(ay));
+    if !(hi > 0.0) {
+        return 0.0;
+    }
+    // The first octant, then reflections: about the diagonal, the y axis, the x axis.
+    let mut t = atan_unit(lo / hi) * (0.5 / std::f32::consts::PI);
+    if ay > ax {
+        t = 0.25 - t;
+    }
+    if x < 0.0 {
+        t = 0.5 - t;
+    }
+    if y < 0.0 {
+        t = 1.0 - t;
+    }
+    // 1 − t rounds to 1 for t below half an ulp of 1.
+    if t >= 1.0 {
+        0.0
+    } else {
+        t
+    }
+}
+
+/// acos(z)/π for z ∈ [−1, 1] (values outside are clamped), within 1.5e-7 absolute (measured 8.6e-8):
+/// Cephes' `asinf` polynomial (Moshier 1989) on |z| ≤ ½, and acos z = 2 asin √((1 − z)/2)
+/// beyond, so that no precision is lost near the poles.
+#[inline(always)]
+pub fn acos_half_turn(z: f32) -> f32 {
+    let z = z.clamp(-1.0, 1.0);
+    let a = z.abs();
+    let far = a > 0.5;
+    let x = if far { ((1.0 - a) * 0.5).sqrt() } else { a };
+    let w = x * x;
+    let asin = ((((4.216_32e-2 * w + 2.418_131_1e-2) * w + 4.547_002_6e-2) * w + 7.495_300_3e-2)
+        * w
+        + 1.666_675_2e-1)
+        * w
+        * x
+        + x;
+    let inv_pi = 1.0 / std::f32::consts::PI;
+    // acos |z| / π, then acos(−a) = π − acos a.
+    let t = if far {
+        2.0 * asin * inv_pi
+    } else {
+        0.5 - asin * inv_pi
+    };
+    if z < 0.0 {
+        1.0 - t
+    } else {
+        t
     }
 }
 
@@ -283,5 +361,63 @@ mod tests {
         assert_eq!(sin_cos_turn(0.0), (0.0, 1.0));
         assert_eq!(sin_cos_turn(0.25), (1.0, -0.0));
         println!("sin_cos_turn: worst error {worst:.3} ulp");
+    }
+
+    /// `atan2_turn` against atan2 in f64 over the whole circle and at the axes and diagonals.
+    #[test]
+    fn atan2_turn_matches_atan2() {
+        let exact = |y: f32, x: f32| {
+            let t = (y as f64).atan2(x as f64) / (2.0 * std::f64::consts::PI);
+            if t < 0.0 {
+                t + 1.0
+            } else {
+                t
+            }
+        };
+        let mut max_err = 0f64;
+        let n = 400_000;
+        for i in 0..n {
+            let a = (i as f64 + 0.5) / n as f64 * 2.0 * std::f64::consts::PI;
+            for r in [1e-3f64, 1.0, 7.5e4] {
+                let (y, x) = ((r * a.sin()) as f32, (r * a.cos()) as f32);
+                let (got, want) = (atan2_turn(y, x) as f64, exact(y, x));
+                // Near a full turn, 1 − ε and 0 are the same angle.
+                let err = (got - want)
+                    .abs()
+                    .min((got - want + 1.0).abs())
+                    .min((got - want - 1.0).abs());
+                max_err = max_err.max(err);
+                assert!((0.0..1.0).contains(&got), "{got} at ({x}, {y})");
+            }
+        }
+        assert!(max_err < 1.5e-7, "max error {max_err:e}");
+        for (y, x, want) in [
+            (0.0, 1.0, 0.0),
+            (1.0, 0.0, 0.25),
+            (0.0, -1.0, 0.5),
+            (-1.0, 0.0, 0.75),
+            (1.0, 1.0, 0.125),
+            (-1.0, -1.0, 0.625),
+            (0.0, 0.0, 0.0),
+        ] {
+            assert!((atan2_turn(y, x) - want).abs() < 1e-7, "({x}, {y})");
+        }
+    }
+
+    /// `acos_half_turn` against acos in f64 over [−1, 1], including both ends.
+    #[test]
+    fn acos_half_turn_matches_acos() {
+        let mut max_err = 0f64;
+        let n = 2_000_000;
+        for i in 0..=n {
+            let z = (-1.0 + 2.0 * i as f64 / n as f64) as f32;
+            let want = (z as f64).acos() / std::f64::consts::PI;
+            max_err = max_err.max((acos_half_turn(z) as f64 - want).abs());
+        }
+        assert!(max_err < 1.5e-7, "max error {max_err:e}");
+        assert_eq!(acos_half_turn(1.0), 0.0);
+        assert_eq!(acos_half_turn(-1.0), 1.0);
+        assert_eq!(acos_half_turn(0.0), 0.5);
+        assert_eq!(acos_half_turn(1.5), 0.0);
     }
 }

@@ -112,10 +112,6 @@ impl Cylinder {
         let l = self.to_world.inv.transform_point3(p);
         let radial = Vec2::new(l.x, l.y).normalize_or(Vec2::X);
         let z = l.z.clamp(0.0, 1.0);
-        let mut phi = radial.y.atan2(radial.x);
-        if phi < 0.0 {
-            phi += 2.0 * PI;
-        }
         let mut n = self.to_world.normal(radial.extend(0.0)).normalize();
         if self.flip_normals {
             n = -n;
@@ -124,7 +120,7 @@ impl Cylinder {
             p: self.to_world.point(radial.extend(z)),
             n,
             ns: n,
-            uv: Vec2::new(phi / (2.0 * PI), z),
+            uv: Vec2::new(crate::fastexp::atan2_turn(radial.y, radial.x), z),
             // Mitsuba's cylinder: u = φ/2π around the axis, v = z along it.
             dpdu: self
                 .to_world

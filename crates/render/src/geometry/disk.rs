@@ -58,18 +58,21 @@ impl Disk {
     pub fn surface_point(&self, p: Vec3) -> SurfacePoint {
         let mut l = self.to_world.inv.transform_point3(p);
         l.z = 0.0;
-        let mut phi = l.y.atan2(l.x);
-        if phi < 0.0 {
-            phi += 2.0 * PI;
-        }
-        let uv = Vec2::new(l.truncate().length(), phi / (2.0 * PI));
+        let r = l.truncate().length();
+        let uv = Vec2::new(r, crate::fastexp::atan2_turn(l.y, l.x));
+        // (cos φ, sin φ) from the point itself; at the centre φ = atan2(0, 0) = 0.
+        let (cos_phi, sin_phi) = if r > 0.0 {
+            (l.x / r, l.y / r)
+        } else {
+            (1.0, 0.0)
+        };
         SurfacePoint {
             p: self.to_world.point(l),
             n: self.normal,
             ns: self.normal,
             uv,
             // Mitsuba's disk: u is the radius, so ∂p/∂u points outwards; v = φ/2π.
-            dpdu: self.to_world.vector(Vec3::new(phi.cos(), phi.sin(), 0.0)),
+            dpdu: self.to_world.vector(Vec3::new(cos_phi, sin_phi, 0.0)),
             dpdv: self.to_world.vector(Vec3::new(-l.y, l.x, 0.0) * (2.0 * PI)),
         }
     }

@@ -63,11 +63,10 @@ impl Sphere {
         let world = (p - self.center).normalize_or(Vec3::Z);
         let p = self.center + world * self.radius;
         let local = self.rotation.transpose() * world;
-        let mut phi = local.y.atan2(local.x);
-        if phi < 0.0 {
-            phi += 2.0 * PI;
-        }
-        let uv = Vec2::new(phi / (2.0 * PI), local.z.clamp(-1.0, 1.0).acos() / PI);
+        let uv = Vec2::new(
+            crate::fastexp::atan2_turn(local.y, local.x),
+            crate::fastexp::acos_half_turn(local.z),
+        );
         let n = if self.flip_normals { -world } else { world };
         // Mitsuba's sphere: u = φ/2π around z and v = θ/π from +z, so ∂p/∂u = 2πr(−y, x, 0)
         // and ∂p/∂v = πr(cos θ cos φ, cos θ sin φ, −sin θ).
