@@ -33,7 +33,10 @@ on top of the comparison renders) and the minimum, the least disturbed run, is u
   * --rounds K (K > 1) adds K-1 interleaved timing rounds after the comparison, each one
     Mitsuba scalar_spectral render followed by turbid's two: the speed of a shared virtual
     machine drifts by tens of percent over minutes, and without interleaving a slow spell
-    can fall on one renderer only. Every round's times enter the minima above.
+    can fall on one renderer only. Every round's times enter the minima above; each round also
+    gives a paired ratio of its own renders (turbid's rate from its two renders, Mitsuba's from
+    its one, seconds apart), and the median and range of those are printed: the minima can
+    come from different moments, the paired ratios cannot.
 
 Outputs go to bench/out/<scene>/ (gitignored): EXRs (linear sRGB, float32), PNG previews, a
 block-z-score PNG, and bench/out/results.json + bench/out/report.txt.
@@ -400,18 +403,24 @@ def main():
                     f"mean z^2 {bt['mean_z2']:.2f} [{'pass' if bt['pass'] else 'FAIL'}]")
                 if args.rounds > 1:
                     os.makedirs(os.path.join(outdir, "rounds"), exist_ok=True)
+                    paired = []  # per round: (wall ratio, CPU ratio) of its own renders
                     for _ in range(args.rounds - 1):
                         _, extra_res = mitsuba_render("scalar_spectral", scene_path, args.spp, [0],
                                                       args.threads, os.path.join(outdir, "rounds"))
                         ts["renders"] += extra_res["renders"]
-                        dt, _, cpu = turbid_render(args.turbid, scene_path, args.spp, 0, args.threads,
-                                                   os.path.join(outdir, "turbid_timing.exr"))
-                        t_full.append(dt)
-                        c_full.append(cpu)
-                        dt, _, cpu = turbid_render(args.turbid, scene_path, spp_lo, 2, args.threads,
-                                                   os.path.join(outdir, "turbid_timing_lo.exr"))
-                        t_lows.append(dt)
-                        c_lows.append(cpu)
+                        dt_hi, _, cpu_hi = turbid_render(args.turbid, scene_path, args.spp, 0, args.threads,
+                                                         os.path.join(outdir, "turbid_timing.exr"))
+                        t_full.append(dt_hi)
+                        c_full.append(cpu_hi)
+                        dt_lo, _, cpu_lo = turbid_render(args.turbid, scene_path, spp_lo, 2, args.threads,
+                                                         os.path.join(outdir, "turbid_timing_lo.exr"))
+                        t_lows.append(dt_lo)
+                        c_lows.append(cpu_lo)
+                        m = extra_res["renders"][0]
+                        n_tail = (args.spp - spp_lo) * w * h
+                        if dt_hi > dt_lo and cpu_hi > cpu_lo:
+                            paired.append(((n_tail / (dt_hi - dt_lo)) / (px / m["seconds"]),
+                                           (n_tail / (cpu_hi - cpu_lo)) / (px / m["cpu_seconds"])))
                     best = min(ts["renders"], key=lambda x: x["seconds"])
                     ts["render_s"] = best["seconds"]
                     ts["render_cpu_s"] = min(x["cpu_seconds"] for x in ts["renders"])
@@ -431,6 +440,14 @@ def main():
                         + ", ".join(f"{x:.2f}" for x in t_full) + f" s ({spp_lo} spp: "
                         + ", ".join(f"{x:.2f}" for x in t_lows) + f" s) -> {rate / 1e6:.3f} M samples/s "
                         f"({rate_cpu / 1e6:.3f} per CPU-s)")
+                    if paired:
+                        wall_r = sorted(x[0] for x in paired)
+                        cpu_r = sorted(x[1] for x in paired)
+                        r["paired_round_ratios_vs_scalar"] = {"wall": wall_r, "cpu": cpu_r}
+                        say(f"  paired rounds (each round's Mitsuba render against the turbid renders "
+                            f"right after it): turbid / scalar_spectral median {float(np.median(wall_r)):.2f}x "
+                            f"(range {wall_r[0]:.2f}-{wall_r[-1]:.2f}), per CPU-s median "
+                            f"{float(np.median(cpu_r)):.2f}x (range {cpu_r[0]:.2f}-{cpu_r[-1]:.2f})")
                 ratio_s = rate / ts["samples_per_s"]
                 r["speed_ratio_vs_scalar"] = ratio_s
                 r["cpu_ratio_vs_scalar"] = rate_cpu / ts["samples_per_cpu_s"]

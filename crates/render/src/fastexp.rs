@@ -162,8 +162,9 @@ fn atan_unit(a: f32) -> f32 {
 
 /// The angle of (x, y) as a fraction of a full turn in [0, 1): atan2(y, x)/2π, with the
 /// negative half-plane mapped to (½, 1), as Mitsuba's sphere, disk and cylinder uv have it.
-/// Within 1.5e-7 absolute of the exact value (measured 5.3e-8), from straight-line arithmetic instead
-/// of libm's `atan2f` call. (0, 0) gives 0, as atan2 does.
+/// Within 1.5e-7 absolute of the exact value (measured 5.3e-8), from straight-line arithmetic
+/// instead of libm's `atan2f` call. (±0, ±0), a pole without an angle, gives 0 (atan2 gives 0
+/// or ½ there, by the signs of the zeros).
 #[inline(always)]
 pub fn atan2_turn(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
@@ -190,8 +191,8 @@ pub fn atan2_turn(y: f32, x: f32) -> f32 {
     }
 }
 
-/// acos(z)/π for z ∈ [−1, 1] (values outside are clamped), within 1.5e-7 absolute (measured 8.6e-8):
-/// Cephes' `asinf` polynomial (Moshier 1989) on |z| ≤ ½, and acos z = 2 asin √((1 − z)/2)
+/// acos(z)/π for z ∈ [−1, 1] (values outside are clamped), within 1.5e-7 absolute (measured
+/// 8.6e-8): Cephes' `asinf` polynomial (Moshier 1989) on |z| ≤ ½, and acos z = 2 asin √((1 − z)/2)
 /// beyond, so that no precision is lost near the poles.
 #[inline(always)]
 pub fn acos_half_turn(z: f32) -> f32 {
