@@ -36,7 +36,9 @@ on top of the comparison renders) and the minimum, the least disturbed run, is u
     can fall on one renderer only. Every round's times enter the minima above; each round also
     gives a paired ratio of its own renders (turbid's rate from its two renders, Mitsuba's from
     its one, seconds apart), and the median and range of those are printed: the minima can
-    come from different moments, the paired ratios cannot.
+    come from different moments, the paired ratios cannot. A second paired ratio uses the render
+    time turbid prints itself ("rendered in ... s", its render call alone, as mi.render() is
+    Mitsuba's): one measurement per round instead of a difference of two.
 
 Outputs go to bench/out/<scene>/ (gitignored): EXRs (linear sRGB, float32), PNG previews, a
 block-z-score PNG, and bench/out/results.json + bench/out/report.txt.
@@ -49,6 +51,7 @@ Mitsuba references and timings are still produced).
 import argparse
 import json
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -404,12 +407,14 @@ def main():
                 if args.rounds > 1:
                     os.makedirs(os.path.join(outdir, "rounds"), exist_ok=True)
                     paired = []  # per round: (wall ratio, CPU ratio) of its own renders
+                    paired_own = []  # per round: against the render time turbid prints itself
                     for _ in range(args.rounds - 1):
                         _, extra_res = mitsuba_render("scalar_spectral", scene_path, args.spp, [0],
                                                       args.threads, os.path.join(outdir, "rounds"))
                         ts["renders"] += extra_res["renders"]
-                        dt_hi, _, cpu_hi = turbid_render(args.turbid, scene_path, args.spp, 0, args.threads,
-                                                         os.path.join(outdir, "turbid_timing.exr"))
+                        dt_hi, tail_hi, cpu_hi = turbid_render(args.turbid, scene_path, args.spp, 0,
+                                                               args.threads,
+                                                               os.path.join(outdir, "turbid_timing.exr"))
                         t_full.append(dt_hi)
                         c_full.append(cpu_hi)
                         dt_lo, _, cpu_lo = turbid_render(args.turbid, scene_path, spp_lo, 2, args.threads,
@@ -421,6 +426,11 @@ def main():
                         if dt_hi > dt_lo and cpu_hi > cpu_lo:
                             paired.append(((n_tail / (dt_hi - dt_lo)) / (px / m["seconds"]),
                                            (n_tail / (cpu_hi - cpu_lo)) / (px / m["cpu_seconds"])))
+                        # turbid's summary line: "... rendered in 1.23 s (...)", the time of its
+                        # render call alone, as mi.render() is Mitsuba's.
+                        own = re.search(r"rendered in ([0-9.]+) s", tail_hi[-1] if tail_hi else "")
+                        if own and float(own.group(1)) > 0:
+                            paired_own.append(m["seconds"] / float(own.group(1)))
                     best = min(ts["renders"], key=lambda x: x["seconds"])
                     ts["render_s"] = best["seconds"]
                     ts["render_cpu_s"] = min(x["cpu_seconds"] for x in ts["renders"])
@@ -448,6 +458,12 @@ def main():
                             f"right after it): turbid / scalar_spectral median {float(np.median(wall_r)):.2f}x "
                             f"(range {wall_r[0]:.2f}-{wall_r[-1]:.2f}), per CPU-s median "
                             f"{float(np.median(cpu_r)):.2f}x (range {cpu_r[0]:.2f}-{cpu_r[-1]:.2f})")
+                    if paired_own:
+                        own_r = sorted(paired_own)
+                        r["paired_round_ratios_own_render_time"] = own_r
+                        say(f"  paired rounds, turbid's own render time (the 'rendered in' of its summary, "
+                            f"against mi.render()): median {float(np.median(own_r)):.2f}x "
+                            f"(range {own_r[0]:.2f}-{own_r[-1]:.2f})")
                 ratio_s = rate / ts["samples_per_s"]
                 r["speed_ratio_vs_scalar"] = ratio_s
                 r["cpu_ratio_vs_scalar"] = rate_cpu / ts["samples_per_cpu_s"]
