@@ -147,7 +147,9 @@ pub fn sin_cos_turn(u: f32) -> (f32, f32) {
 /// covers |a| ≤ tan(π/8); above that, atan a = π/4 + atan((a − 1)/(a + 1)).
 #[inline(always)]
 fn atan_unit(a: f32) -> f32 {
-    let high = a > std::f32::consts::FRAC_PI_8.tan();
+    // tan(π/8) = √2 − 1.
+    const TAN_PI_8: f32 = std::f32::consts::SQRT_2 - 1.0;
+    let high = a > TAN_PI_8;
     let x = if high { (a - 1.0) / (a + 1.0) } else { a };
     let z = x * x;
     let p =

@@ -60,12 +60,7 @@ impl Disk {
         l.z = 0.0;
         let r = l.truncate().length();
         let uv = Vec2::new(r, crate::fastexp::atan2_turn(l.y, l.x));
-        // (cos φ, sin φ) from the point itself; at the centre φ = atan2(0, 0) = 0.
-        let (cos_phi, sin_phi) = if r > 0.0 {
-            (l.x / r, l.y / r)
-        } else {
-            (1.0, 0.0)
-        };
+        let (cos_phi, sin_phi) = super::azimuth_cos_sin(l.x, l.y, r);
         SurfacePoint {
             p: self.to_world.point(l),
             n: self.normal,

@@ -51,6 +51,18 @@ impl Ray {
 /// position's magnitude, as Mitsuba 3's `RayEpsilon` scheme).
 pub const RAY_EPSILON: f32 = 1e-5;
 
+/// (cos φ, sin φ) of the point (x, y) at distance `r` = |(x, y)| from the axis, from the point
+/// itself rather than from φ (no libm cos and sin); on the axis, where φ = atan2(0, 0) = 0,
+/// (1, 0). The tangents of the sphere's and the disk's parameterisations need them.
+#[inline(always)]
+pub(crate) fn azimuth_cos_sin(x: f32, y: f32, r: f32) -> (f32, f32) {
+    if r > 0.0 {
+        (x / r, y / r)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
 /// Moves `p` off a surface with normal `n` towards the side of `d`, far enough that the new ray
 /// does not hit the surface again through rounding.
 #[inline]

@@ -72,13 +72,7 @@ impl Sphere {
         // and ∂p/∂v = πr(cos θ cos φ, cos θ sin φ, −sin θ).
         let dpdu = self.rotation * Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI * self.radius);
         let sin_theta = local.truncate().length();
-        // cos φ and sin φ from the point itself rather than from φ (two libm calls per hit);
-        // at a pole, φ = atan2(0, 0) = 0.
-        let (cos_phi, sin_phi) = if sin_theta > 0.0 {
-            (local.x / sin_theta, local.y / sin_theta)
-        } else {
-            (1.0, 0.0)
-        };
+        let (cos_phi, sin_phi) = super::azimuth_cos_sin(local.x, local.y, sin_theta);
         let dpdv = self.rotation
             * Vec3::new(local.z * cos_phi, local.z * sin_phi, -sin_theta)
             * (PI * self.radius);
