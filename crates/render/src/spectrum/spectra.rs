@@ -5,9 +5,12 @@ use super::rgb2spec::{sigmoid_polynomial, sigmoid_polynomial4, RgbToSpectrumTabl
 use super::sampled::{SampledSpectrum, SampledWavelengths};
 use glam::Vec4;
 
-/// Tables up to this many entries are searched by counting, all four lanes at once; longer
-/// ones by bisection lane by lane.
-const COUNTING_SEARCH_MAX: usize = 16;
+/// Tables up to this many entries are searched by counting, all four lanes at once (fewer
+/// instructions than the grid's lookups); longer ones through their grid.
+const COUNTING_SEARCH_MAX: usize = 8;
+/// Tables spanning more nanometres than this are searched by bisection instead of through a
+/// [`PiecewiseLinear::grid`] (which holds one entry per nanometre).
+const GRID_SPAN_MAX: f32 = 65_536.0;
 
 /// Why a spectrum could not be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -37,6 +40,11 @@ pub struct PiecewiseLinear {
     values: Vec<f32>,
     /// (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of each interval: what [`Self::eval4`] reads of a lane, in one load.
     cells: Vec<[f32; 4]>,
+    /// For each whole nanometre `grid_start + k`, the interval [`Self::eval`] uses there: the
+    /// interval of any λ in [grid_start + k, grid_start + k + 1) is this one or, where nodes
+    /// lie less than 1 nm apart, a later one. Empty for tables too wide for it.
+    grid: Vec<u32>,
+    grid_start: f32,
 }
 
 impl PiecewiseLinear {
@@ -61,10 +69,22 @@ impl PiecewiseLinear {
             .zip(values.windows(2))
             .map(|(l, v)| [l[0], l[1], v[0], v[1]])
             .collect();
+        let n = lambda.len();
+        let grid_start = lambda[0].floor();
+        let span = lambda[n - 1] - grid_start;
+        let grid = if n > COUNTING_SEARCH_MAX && span < GRID_SPAN_MAX {
+            (0..=span as usize + 1)
+                .map(|k| interval(&lambda, grid_start + k as f32) as u32)
+                .collect()
+        } else {
+            Vec::new()
+        };
         Self {
             lambda,
             values,
             cells,
+            grid,
+            grid_start,
         }
     }
     /// The wavelengths in nm.
@@ -89,11 +109,7 @@ impl PiecewiseLinear {
         if lambda < self.lambda[0] || lambda > self.lambda[n - 1] {
             return 0.0;
         }
-        let i = self
-            .lambda
-            .partition_point(|&l| l <= lambda)
-            .clamp(1, n - 1)
-            - 1;
+        let i = interval(&self.lambda, lambda);
         let t = (lambda - self.lambda[i]) / (self.lambda[i + 1] - self.lambda[i]);
         self.values[i] * (1.0 - t) + self.values[i + 1] * t
     }
@@ -105,16 +121,33 @@ impl PiecewiseLinear {
             return lambda.map(|l| self.eval(l));
         }
         let l4 = Vec4::from_array(lambda);
-        // `eval`'s interval: partition_point(|l| l <= λ), the number of nodes ≤ λ, clamped.
+        // `eval`'s interval. From the grid: its entry at ⌊λ⌋, then on past nodes ≤ λ (only
+        // where nodes are less than 1 nm apart). Lanes outside the table (NaN too) read a
+        // clamped entry and are masked out below.
         let i = if n <= COUNTING_SEARCH_MAX {
+            // The number of nodes ≤ λ, clamped, as `interval`.
             let mut count = Vec4::ZERO;
             for &t in &self.lambda {
                 count += Vec4::select(Vec4::splat(t).cmple(l4), Vec4::ONE, Vec4::ZERO);
             }
             let i = count.clamp(Vec4::ONE, Vec4::splat((n - 1) as f32)) - Vec4::ONE;
             super::cie::lane_indices(i)
+        } else if self.grid.is_empty() {
+            lambda.map(|l| interval(&self.lambda, l))
         } else {
-            lambda.map(|l| self.lambda.partition_point(|&t| t <= l).clamp(1, n - 1) - 1)
+            let last = (self.grid.len() - 1) as f32;
+            let k = (l4 - Vec4::splat(self.grid_start))
+                .max(Vec4::ZERO)
+                .min(Vec4::splat(last))
+                .floor();
+            let k = super::cie::lane_indices(k);
+            std::array::from_fn(|j| {
+                let mut i = self.grid[k[j]] as usize;
+                while i + 2 < n && self.lambda[i + 1] <= lambda[j] {
+                    i += 1;
+                }
+                i
+            })
         };
         // Lanes' cells as columns, transposed to rows (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of four lanes.
         let c = glam::Mat4::from_cols_array_2d(&i.map(|i| self.cells[i])).transpose();
@@ -132,6 +165,16 @@ impl PiecewiseLinear {
             .copied()
             .fold(f32::NEG_INFINITY, f32::max)
     }
+}
+
+/// The interval of `lambda` (sorted, at least two nodes) that holds `l`: the last one that
+/// starts at or before `l`, clamped to the first and last.
+#[inline]
+fn interval(lambda: &[f32], l: f32) -> usize {
+    lambda
+        .partition_point(|&t| t <= l)
+        .clamp(1, lambda.len() - 1)
+        - 1
 }
 
 /// Spectral radiance of a black body (Planck's law) at `lambda` nm and temperature `t` K,
@@ -384,6 +427,32 @@ mod tests {
                 .unwrap(),
             ),
             Spectrum::Table(PiecewiseLinear::new(irregular, irregular_values).unwrap()),
+            // Nodes less than 1 nm apart, from a fractional start (several per grid entry).
+            Spectrum::Table(
+                PiecewiseLinear::new(
+                    (0..300).map(|i| 480.37 + 0.31 * i as f32).collect(),
+                    (0..300).map(|i| ((i * 13) % 7) as f32).collect(),
+                )
+                .unwrap(),
+            ),
+            // One more node than the counting search takes.
+            Spectrum::Table(
+                PiecewiseLinear::new(
+                    (0..=COUNTING_SEARCH_MAX)
+                        .map(|i| 380.0 + 50.0 * i as f32)
+                        .collect(),
+                    (0..=COUNTING_SEARCH_MAX).map(|i| i as f32).collect(),
+                )
+                .unwrap(),
+            ),
+            // Too wide for a grid: bisection.
+            Spectrum::Table(
+                PiecewiseLinear::new(
+                    vec![300.0, 410.0, 415.5, 600.0, 720.0, 800.0, 820.0, 840.0, 1e5],
+                    vec![1.0, 2.0, 0.5, 4.0, 3.0, 2.0, 1.0, 0.5, 0.25],
+                )
+                .unwrap(),
+            ),
             Spectrum::Blackbody {
                 temperature: 3200.0,
                 scale: 1e-4,
