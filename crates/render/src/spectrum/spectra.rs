@@ -9,7 +9,7 @@ use glam::Vec4;
 /// instructions than the grid's lookups); longer ones through their grid.
 const COUNTING_SEARCH_MAX: usize = 8;
 /// Tables spanning more nanometres than this are searched by bisection instead of through a
-/// [`PiecewiseLinear::grid`] (which holds one entry per nanometre).
+/// [`Lookup::grid`] (which holds one entry per nanometre).
 const GRID_SPAN_MAX: f32 = 65_536.0;
 
 /// Why a spectrum could not be built.
@@ -38,11 +38,21 @@ pub enum SpectrumError {
 pub struct PiecewiseLinear {
     lambda: Vec<f32>,
     values: Vec<f32>,
-    /// (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of each interval: what [`Self::eval4`] reads of a lane, in one load.
+    /// What [`Self::eval4`] reads, behind one pointer so that a table stays small in the
+    /// enums (media, BSDFs) that hold spectra.
+    lookup: Box<Lookup>,
+}
+
+/// The search structures of a [`PiecewiseLinear`].
+#[derive(Clone, Debug, PartialEq)]
+struct Lookup {
+    /// (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of each interval: what [`PiecewiseLinear::eval4`] reads of a lane,
+    /// in one load.
     cells: Vec<[f32; 4]>,
-    /// For each whole nanometre `grid_start + k`, the interval [`Self::eval`] uses there: the
-    /// interval of any λ in [grid_start + k, grid_start + k + 1) is this one or, where nodes
-    /// lie less than 1 nm apart, a later one. Empty for tables too wide for it.
+    /// For each whole nanometre `grid_start + k`, the interval [`PiecewiseLinear::eval`] uses
+    /// there: the interval of any λ in [grid_start + k, grid_start + k + 1) is this one or,
+    /// where nodes lie less than 1 nm apart, a later one. Empty for short tables (searched by
+    /// counting) and for tables too wide for it.
     grid: Vec<u32>,
     grid_start: f32,
 }
@@ -82,9 +92,11 @@ impl PiecewiseLinear {
         Self {
             lambda,
             values,
-            cells,
-            grid,
-            grid_start,
+            lookup: Box::new(Lookup {
+                cells,
+                grid,
+                grid_start,
+            }),
         }
     }
     /// The wavelengths in nm.
@@ -132,17 +144,20 @@ impl PiecewiseLinear {
             }
             let i = count.clamp(Vec4::ONE, Vec4::splat((n - 1) as f32)) - Vec4::ONE;
             super::cie::lane_indices(i)
-        } else if self.grid.is_empty() {
+        } else if self.lookup.grid.is_empty() {
             lambda.map(|l| interval(&self.lambda, l))
         } else {
-            let last = (self.grid.len() - 1) as f32;
-            let k = (l4 - Vec4::splat(self.grid_start))
+            let Lookup {
+                grid, grid_start, ..
+            } = &*self.lookup;
+            let last = (grid.len() - 1) as f32;
+            let k = (l4 - Vec4::splat(*grid_start))
                 .max(Vec4::ZERO)
                 .min(Vec4::splat(last))
                 .floor();
             let k = super::cie::lane_indices(k);
             std::array::from_fn(|j| {
-                let mut i = self.grid[k[j]] as usize;
+                let mut i = grid[k[j]] as usize;
                 while i + 2 < n && self.lambda[i + 1] <= lambda[j] {
                     i += 1;
                 }
@@ -150,7 +165,7 @@ impl PiecewiseLinear {
             })
         };
         // Lanes' cells as columns, transposed to rows (λᵢ, λᵢ₊₁, vᵢ, vᵢ₊₁) of four lanes.
-        let c = glam::Mat4::from_cols_array_2d(&i.map(|i| self.cells[i])).transpose();
+        let c = glam::Mat4::from_cols_array_2d(&i.map(|i| self.lookup.cells[i])).transpose();
         let (l0, l1, v0, v1) = (c.x_axis, c.y_axis, c.z_axis, c.w_axis);
         let t = (l4 - l0) / (l1 - l0);
         let v = v0 * (Vec4::ONE - t) + v1 * t;
