@@ -129,12 +129,17 @@ impl Blockers for ShadowLeaves<'_> {
         let (first, tri, analytic) = leaf_blocks(payload);
         let (blocks, wr) = (&self.accel.blocks, &self.wr);
         let end = first + tri;
-        let pairs = (first..end - tri % 2)
-            .step_by(2)
-            .any(|b| intersect_triangle4x2(wr, &blocks[b], &blocks[b + 1], t_max).mask != 0);
-        pairs
-            || (tri % 2 == 1 && intersect_triangle4(wr, &blocks[end - 1], t_max).mask != 0)
-            || (first + tri..first + tri + analytic).any(|b| {
+        // Blocks two at a time, an odd one alone, as in `ClosestLeaves` (a plain loop: an
+        // iterator adapter here was compiled into an out-of-line call).
+        let mut b = first;
+        while b + 1 < end {
+            if intersect_triangle4x2(wr, &blocks[b], &blocks[b + 1], t_max).mask != 0 {
+                return true;
+            }
+            b += 2;
+        }
+        (b < end && intersect_triangle4(wr, &blocks[b], t_max).mask != 0)
+            || (end..end + analytic).any(|b| {
                 let p = self.accel.block_prims[b][0];
                 let (scene, o, d) = (self.scene, self.o, self.d);
                 if p.index == INSTANCE {
