@@ -378,6 +378,64 @@ impl Bsdf {
     }
 }
 
+impl Bsdf {
+    /// [`Bsdf::sample`] for `wo` and, when `wi` is given, [`Bsdf::eval`] of (`wo`, `wi`): what a
+    /// path vertex with next-event estimation needs. A Lambertian (also two-sided) reads its
+    /// reflectance once for both; the others are sampled and evaluated apart. The results are
+    /// those of the two calls, bit for bit.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_and_eval(
+        &self,
+        ctx: &ShadingContext,
+        wo: Vec3,
+        u1: f32,
+        u2: Vec2,
+        wi: Option<Vec3>,
+        wl: &mut SampledWavelengths,
+        mode: TransportMode,
+    ) -> (Option<BsdfSample>, SampledSpectrum) {
+        match self {
+            Bsdf::Diffuse { reflectance } => {
+                if wo.z <= 0.0 {
+                    return (None, SampledSpectrum::zero());
+                }
+                let rho = reflectance.sample(ctx, wl);
+                let f = match wi {
+                    Some(wi) if wi.z > 0.0 => rho * (FRAC_1_PI * wi.z),
+                    _ => SampledSpectrum::zero(),
+                };
+                let d = cosine_hemisphere(u2);
+                // As `sample`: f cos / pdf = ρ.
+                let s = (d.z > 0.0).then(|| BsdfSample {
+                    wi: d,
+                    weight: rho,
+                    pdf: cosine_hemisphere_pdf(d.z),
+                    delta: false,
+                    eta: 1.0,
+                    transmission: false,
+                });
+                (s, f)
+            }
+            Bsdf::TwoSided(b) if wo.z < 0.0 => {
+                let (s, f) = b.sample_and_eval(ctx, flip(wo), u1, u2, wi.map(flip), wl, mode);
+                let s = s.map(|mut s| {
+                    s.wi = flip(s.wi);
+                    s
+                });
+                (s, f)
+            }
+            Bsdf::TwoSided(b) => b.sample_and_eval(ctx, wo, u1, u2, wi, wl, mode),
+            _ => {
+                let s = self.sample(ctx, wo, u1, u2, wl, mode);
+                let f = wi.map_or(SampledSpectrum::zero(), |wi| {
+                    self.eval(ctx, wo, wi, wl, mode)
+                });
+                (s, f)
+            }
+        }
+    }
+}
+
 /// A BSDF at a surface point: its textures resolved through the hit's [`ShadingContext`].
 /// The integrators' entry point (see [`crate::scene::Scene::bsdf_at`]); same methods as
 /// [`Bsdf`] without the context. Two references and a few numbers: copied freely, nothing
@@ -449,6 +507,21 @@ impl ShadedBsdf<'_> {
         mode: TransportMode,
     ) -> Option<BsdfSample> {
         self.bsdf.sample(&self.ctx, wo, u1, u2, wl, mode)
+    }
+
+    /// See [`Bsdf::sample_and_eval`].
+    #[inline]
+    pub fn sample_and_eval(
+        &self,
+        wo: Vec3,
+        u1: f32,
+        u2: Vec2,
+        wi: Option<Vec3>,
+        wl: &mut SampledWavelengths,
+        mode: TransportMode,
+    ) -> (Option<BsdfSample>, SampledSpectrum) {
+        self.bsdf
+            .sample_and_eval(&self.ctx, wo, u1, u2, wi, wl, mode)
     }
 }
 

@@ -377,3 +377,59 @@ fn perturbed_sampling_matches_pdf() {
     let expect = 2.0 * wo.dot(f.n) * f.n - wo;
     assert!((e.wi - expect).length() < 1e-5, "{} vs {expect}", e.wi);
 }
+
+/// `sample_and_eval` returns what `sample` and `eval` return, bit for bit, for the BSDFs it
+/// handles itself (Lambertian, also two-sided and textured) and for those it passes on; from
+/// both sides of the surface, with and without a light direction.
+#[test]
+fn sample_and_eval_is_sample_then_eval() {
+    let textured = Bsdf::Diffuse {
+        reflectance: grey_bitmap([0.1, 0.9, 0.4, 0.6]),
+    };
+    let bsdfs = [
+        diffuse(0.7),
+        Bsdf::TwoSided(Box::new(diffuse(0.3))),
+        Bsdf::TwoSided(Box::new(textured.clone())),
+        textured,
+        rough_metal(0.3),
+        Bsdf::TwoSided(Box::new(rough_metal(0.2))),
+        glass(),
+        blends().remove(0),
+    ];
+    let mut rng = Pcg32::new(17, 5);
+    let mut checked = 0;
+    for b in &bsdfs {
+        for i in 0..400 {
+            let ctx = sheared_ctx(Vec2::new(rng.uniform(), rng.uniform()));
+            let mut dir =
+                || crate::sampling::uniform_sphere(Vec2::new(rng.uniform(), rng.uniform()));
+            let (wo, wi) = (dir(), dir());
+            let wi = (i % 4 != 0).then_some(wi);
+            let (u1, u2) = (rng.uniform(), Vec2::new(rng.uniform(), rng.uniform()));
+            let (mut wa, mut wb) = (wl(), wl());
+            let (s, f) = b.sample_and_eval(&ctx, wo, u1, u2, wi, &mut wa, R);
+            let want_s = b.sample(&ctx, wo, u1, u2, &mut wb, R);
+            let want_f = wi.map_or(SampledSpectrum::zero(), |wi| b.eval(&ctx, wo, wi, &wb, R));
+            let bits = |v: SampledSpectrum| v.0.map(f32::to_bits);
+            assert_eq!(bits(f), bits(want_f), "{b:?}: eval at wo {wo} wi {wi:?}");
+            match (s, want_s) {
+                (Some(s), Some(w)) => {
+                    assert_eq!(
+                        s.wi.to_array().map(f32::to_bits),
+                        w.wi.to_array().map(f32::to_bits)
+                    );
+                    assert_eq!(bits(s.weight), bits(w.weight));
+                    assert_eq!(
+                        (s.pdf.to_bits(), s.delta, s.eta.to_bits(), s.transmission),
+                        (w.pdf.to_bits(), w.delta, w.eta.to_bits(), w.transmission)
+                    );
+                    checked += 1;
+                }
+                (None, None) => {}
+                (s, w) => panic!("{b:?} at wo {wo}: {s:?} against {w:?}"),
+            }
+            assert_eq!(wa.pdf.map(f32::to_bits), wb.pdf.map(f32::to_bits));
+        }
+    }
+    assert!(checked > 1000, "{checked} samples compared");
+}

@@ -44,28 +44,28 @@ pub(super) fn li(
         let u_lobe = sampler.next_1d();
         let u_dir = sampler.next_2d();
         let u_rr = sampler.next_1d();
-        // The BSDF is sampled before next-event estimation, which does not depend on it (nor it
-        // on that), so that the processor can work on the light sample and the shadow ray
-        // while the sampled direction's long chain of arithmetic completes.
-        let bs = bsdf.sample(wo, u_lobe, u_dir, wl, TransportMode::Radiance);
-
-        // Next-event estimation.
-        if bsdf.is_smooth() {
-            if let Some((_, ls)) = scene.sample_light(si.sp.p, u_light, u_pos, wl) {
-                let wi = si.frame.to_local(ls.wi);
-                let f = bsdf.eval(wo, wi, wl, TransportMode::Radiance);
-                if ls.pdf > 0.0
-                    && !f.is_black()
-                    && !ls.value.is_black()
-                    && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist))
-                {
-                    let w = if ls.delta {
-                        1.0
-                    } else {
-                        power_heuristic(ls.pdf, bsdf.pdf(wo, wi, wl, TransportMode::Radiance))
-                    };
-                    l += throughput * f * ls.value * (w / ls.pdf);
-                }
+        // Next-event estimation's light sample, then the BSDF sampled and evaluated towards
+        // it at once (a Lambertian reads its reflectance once for both).
+        let light = if bsdf.is_smooth() {
+            scene.sample_light(si.sp.p, u_light, u_pos, wl)
+        } else {
+            None
+        };
+        let wi_light = light.as_ref().map(|(_, ls)| si.frame.to_local(ls.wi));
+        let (bs, f) =
+            bsdf.sample_and_eval(wo, u_lobe, u_dir, wi_light, wl, TransportMode::Radiance);
+        if let (Some((_, ls)), Some(wi)) = (light, wi_light) {
+            if ls.pdf > 0.0
+                && !f.is_black()
+                && !ls.value.is_black()
+                && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist))
+            {
+                let w = if ls.delta {
+                    1.0
+                } else {
+                    power_heuristic(ls.pdf, bsdf.pdf(wo, wi, wl, TransportMode::Radiance))
+                };
+                l += throughput * f * ls.value * (w / ls.pdf);
             }
         }
 
