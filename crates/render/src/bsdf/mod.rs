@@ -376,9 +376,7 @@ impl Bsdf {
             }
         }
     }
-}
 
-impl Bsdf {
     /// [`Bsdf::sample`] for `wo` and, when `wi` is given, [`Bsdf::eval`] of (`wo`, `wi`): what a
     /// path vertex with next-event estimation needs. A Lambertian (also two-sided) reads its
     /// reflectance once for both; the others are sampled and evaluated apart. The results are

@@ -133,9 +133,9 @@ impl PiecewiseLinear {
             return lambda.map(|l| self.eval(l));
         }
         let l4 = Vec4::from_array(lambda);
-        // `eval`'s interval. From the grid: its entry at ⌊λ⌋, then on past nodes ≤ λ (only
-        // where nodes are less than 1 nm apart). Lanes outside the table (NaN too) read a
-        // clamped entry and are masked out below.
+        // `eval`'s interval: by counting (short tables), by bisection (tables too wide for a
+        // grid) or from the grid. Lanes outside the table (NaN too) find a clamped interval
+        // and are masked out below.
         let i = if n <= COUNTING_SEARCH_MAX {
             // The number of nodes ≤ λ, clamped, as `interval`.
             let mut count = Vec4::ZERO;
@@ -156,6 +156,8 @@ impl PiecewiseLinear {
                 .min(Vec4::splat(last))
                 .floor();
             let k = super::cie::lane_indices(k);
+            // The grid's entry at ⌊λ⌋, then on past nodes ≤ λ (only where nodes are less
+            // than 1 nm apart).
             std::array::from_fn(|j| {
                 let mut i = grid[k[j]] as usize;
                 while i + 2 < n && self.lambda[i + 1] <= lambda[j] {
