@@ -331,15 +331,7 @@ impl Bsdf {
                 if wi.z <= 0.0 {
                     return None;
                 }
-                // f cos / pdf = (ρ/π) cos / (cos/π) = ρ.
-                Some(BsdfSample {
-                    wi,
-                    weight: reflectance.sample(ctx, wl),
-                    pdf: cosine_hemisphere_pdf(wi.z),
-                    delta: false,
-                    eta: 1.0,
-                    transmission: false,
-                })
+                Some(lambertian_sample(wi, reflectance.sample(ctx, wl)))
             }
             Bsdf::Conductor(b) => b.sample(ctx, wo, u1, u2, wl, mode),
             Bsdf::RoughConductor(b) => b.sample(ctx, wo, u1, u2, wl, mode),
@@ -403,16 +395,7 @@ impl Bsdf {
                     _ => SampledSpectrum::zero(),
                 };
                 let d = cosine_hemisphere(u2);
-                // As `sample`: f cos / pdf = ρ.
-                let s = (d.z > 0.0).then(|| BsdfSample {
-                    wi: d,
-                    weight: rho,
-                    pdf: cosine_hemisphere_pdf(d.z),
-                    delta: false,
-                    eta: 1.0,
-                    transmission: false,
-                });
-                (s, f)
+                ((d.z > 0.0).then(|| lambertian_sample(d, rho)), f)
             }
             Bsdf::TwoSided(b) if wo.z < 0.0 => {
                 let (s, f) = b.sample_and_eval(ctx, flip(wo), u1, u2, wi.map(flip), wl, mode);
@@ -520,6 +503,20 @@ impl ShadedBsdf<'_> {
     ) -> (Option<BsdfSample>, SampledSpectrum) {
         self.bsdf
             .sample_and_eval(&self.ctx, wo, u1, u2, wi, wl, mode)
+    }
+}
+
+/// A Lambertian's sample of the cosine-distributed direction `wi` (above the surface): its
+/// weight f cos / pdf = (ρ/π) cos / (cos/π) is the reflectance ρ.
+#[inline(always)]
+fn lambertian_sample(wi: Vec3, rho: SampledSpectrum) -> BsdfSample {
+    BsdfSample {
+        wi,
+        weight: rho,
+        pdf: cosine_hemisphere_pdf(wi.z),
+        delta: false,
+        eta: 1.0,
+        transmission: false,
     }
 }
 
