@@ -240,7 +240,9 @@ impl Block {
     }
 
     /// Splats a linear sRGB sample at film position `pos` (pixels, full-film coordinates).
-    #[inline]
+    /// The one-pixel case of the box filter (every sample of a radius-½ box) is inlined into
+    /// the caller; wider splats go through an out-of-line call.
+    #[inline(always)]
     pub fn put(&mut self, pos: Vec2, rgb: [f32; 3], filter: &Filter) {
         let r = filter.radius();
         // Pixel i has its centre at i + 0.5.
@@ -258,15 +260,32 @@ impl Block {
         let [x0, y0, x1, y1] = [x0, y0, x1, y1].map(|v| unsafe { v.to_int_unchecked::<i32>() });
         let value = Vec4::new(rgb[0], rgb[1], rgb[2], 1.0);
         if x0 == x1 && y0 == y1 {
-            // One pixel (the box filter's usual case): `splat`'s arithmetic with rows of one,
-            // without its slices.
-            let ([wx], [wy]) = filter.eval_rows::<1>(IVec2::new(x0, y0), p);
+            // One pixel: `splat`'s arithmetic with rows of one, without its slices.
+            let (wx, wy) = match *filter {
+                Filter::Box { radius } => (
+                    box_weight(x0 as f32 - p.x, radius),
+                    box_weight(y0 as f32 - p.y, radius),
+                ),
+                _ => {
+                    let ([wx], [wy]) = filter.eval_rows::<1>(IVec2::new(x0, y0), p);
+                    (wx, wy)
+                }
+            };
             let i = y0 as usize * self.size.x as usize + x0 as usize;
             if let Some(px) = self.data.get_mut(i) {
                 *px += (value * wx) * wy;
             }
             return;
         }
+        self.put_wide(IVec2::new(x0, y0), IVec2::new(x1, y1), p, value, filter);
+    }
+
+    /// [`Block::put`] of a sample that touches more than one pixel, `first` to `last`
+    /// (inclusive, block coordinates), out of line.
+    #[inline(never)]
+    fn put_wide(&mut self, first: IVec2, last: IVec2, p: Vec2, value: Vec4, filter: &Filter) {
+        let [x0, y0] = first.to_array();
+        let [x1, y1] = last.to_array();
         let first = UVec2::new(x0 as u32, y0 as u32);
         let n = UVec2::new((x1 - x0 + 1) as u32, (y1 - y0 + 1) as u32);
         // Weight arrays just long enough: 1–2 pixels per axis for the box, 4 for the Gaussian,

@@ -84,7 +84,7 @@ pub struct RenderStats {
 }
 
 /// Edge length of a render tile in pixels.
-pub const TILE_SIZE: u32 = 32;
+pub const TILE_SIZE: u32 = 16;
 
 /// Renders the scene. `progress(done, total)` is called as tiles finish, with counts of camera
 /// samples (for `photonmapper`, photons stored and then camera samples; for `sppm`,
