@@ -240,8 +240,9 @@ impl Block {
     }
 
     /// Splats a linear sRGB sample at film position `pos` (pixels, full-film coordinates).
-    /// The one-pixel case of the box filter (every sample of a radius-½ box) is inlined into
-    /// the caller; wider splats go through an out-of-line call.
+    /// A splat of one pixel (nearly every sample of the default radius-½ box) is inlined into
+    /// the caller, with the box weight computed directly; wider splats go through an
+    /// out-of-line call.
     #[inline(always)]
     pub fn put(&mut self, pos: Vec2, rgb: [f32; 3], filter: &Filter) {
         let r = filter.radius();
