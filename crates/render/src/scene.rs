@@ -160,6 +160,9 @@ pub struct Scene {
     /// Per shape: the triangle frames of a flat-shaded mesh outside groups
     /// ([`crate::geometry::TriangleMesh::flat_frames`]); empty otherwise.
     flat_frames: Vec<Vec<Frame>>,
+    /// Per shape: its BSDF may read uv or ∂p/∂v ([`Bsdf::reads_uv`]; true for shapes with a
+    /// nesting priority, whose hits may be shaded by a derived interface BSDF).
+    reads_uv: Vec<bool>,
 }
 
 impl Scene {
@@ -288,6 +291,10 @@ impl Scene {
                 _ => Vec::new(),
             })
             .collect();
+        let reads_uv = shapes
+            .iter()
+            .map(|s| bsdfs[s.bsdf as usize].reads_uv() || s.media.priority.is_some())
+            .collect();
         Ok(Self {
             shapes,
             bsdfs,
@@ -305,6 +312,7 @@ impl Scene {
             primitive_count,
             light_distribution,
             flat_frames,
+            reads_uv,
         })
     }
 
@@ -419,7 +427,8 @@ impl Scene {
         let mut sp = match (&shape.geometry, flat) {
             (Geometry::Mesh(m), Some(f)) => m.surface_point_flat(hit.prim as usize, hit.b, f.n),
             (Geometry::Mesh(m), None) => m.surface_point(hit.prim as usize, hit.b),
-            (Geometry::Sphere(s), _) => s.surface_point(p),
+            (Geometry::Sphere(s), _) if self.reads_uv[hit.shape as usize] => s.surface_point(p),
+            (Geometry::Sphere(s), _) => s.surface_point_without_uv(p),
             (Geometry::Disk(k), _) => k.surface_point(p),
             (Geometry::Cylinder(c), _) => c.surface_point(p),
         };

@@ -144,6 +144,37 @@ impl Bsdf {
         }
     }
 
+    /// True when the BSDF may read the surface's texture coordinates or ∂p/∂v at a hit: a
+    /// texture that is not constant, or a bump or normal map. Conservative (the principled BSDF
+    /// always counts). A hit on a shape whose BSDF does not need them is spared computing them
+    /// (a sphere's uv take an arctangent and an arccosine); the shading frame, which follows
+    /// ∂p/∂u, is computed either way.
+    pub fn reads_uv(&self) -> bool {
+        let varies = |ts: &[&Texture]| ts.iter().any(|t| t.as_constant().is_none());
+        match self {
+            Bsdf::Diffuse { reflectance } => varies(&[reflectance]),
+            Bsdf::Conductor(b) => varies(&[&b.eta, &b.k, &b.specular_reflectance]),
+            Bsdf::RoughConductor(b) => {
+                b.alpha_textures.is_some() || varies(&[&b.eta, &b.k, &b.specular_reflectance])
+            }
+            Bsdf::Dielectric(b) => varies(&[&b.specular_reflectance, &b.specular_transmittance]),
+            Bsdf::ThinDielectric(b) => {
+                varies(&[&b.specular_reflectance, &b.specular_transmittance])
+            }
+            Bsdf::RoughDielectric(b) => {
+                b.alpha_textures.is_some()
+                    || varies(&[&b.specular_reflectance, &b.specular_transmittance])
+            }
+            Bsdf::Plastic(b) => varies(&[&b.diffuse_reflectance, &b.specular_reflectance]),
+            Bsdf::RoughPlastic(b) => varies(&[&b.diffuse_reflectance, &b.specular_reflectance]),
+            Bsdf::Null => false,
+            Bsdf::TwoSided(b) => b.reads_uv(),
+            Bsdf::Blend(b) => varies(&[&b.weight]) || b.bsdfs.iter().any(Bsdf::reads_uv),
+            Bsdf::Mask(b) => varies(&[&b.opacity]) || b.nested.reads_uv(),
+            Bsdf::Principled(_) | Bsdf::BumpMap(_) | Bsdf::NormalMap(_) => true,
+        }
+    }
+
     /// [`Self::is_smooth`] of the wrappers, out of line.
     #[inline(never)]
     fn wrapped_is_smooth(&self) -> bool {

@@ -60,30 +60,47 @@ impl Sphere {
     /// Surface data at a point on (or, by rounding, near) the sphere; the point is projected
     /// back onto the surface.
     pub fn surface_point(&self, p: Vec3) -> SurfacePoint {
-        let world = (p - self.center).normalize_or(Vec3::Z);
-        let p = self.center + world * self.radius;
-        let local = self.rotation.transpose() * world;
-        let uv = Vec2::new(
+        let (mut sp, local) = self.surface_frame(p);
+        sp.uv = Vec2::new(
             crate::fastexp::atan2_turn(local.y, local.x),
             crate::fastexp::acos_half_turn(local.z),
         );
-        let n = if self.flip_normals { -world } else { world };
-        // Mitsuba's sphere: u = φ/2π around z and v = θ/π from +z, so ∂p/∂u = 2πr(−y, x, 0)
-        // and ∂p/∂v = πr(cos θ cos φ, cos θ sin φ, −sin θ).
-        let dpdu = self.rotation * Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI * self.radius);
+        // ∂p/∂v = πr(cos θ cos φ, cos θ sin φ, −sin θ) (Mitsuba's v = θ/π from +z).
         let sin_theta = local.truncate().length();
         let (cos_phi, sin_phi) = super::azimuth_cos_sin(local.x, local.y, sin_theta);
-        let dpdv = self.rotation
+        sp.dpdv = self.rotation
             * Vec3::new(local.z * cos_phi, local.z * sin_phi, -sin_theta)
             * (PI * self.radius);
-        SurfacePoint {
+        sp
+    }
+
+    /// [`Self::surface_point`] without the uv and ∂p/∂v (left zero), for a BSDF that reads
+    /// neither ([`crate::bsdf::Bsdf::reads_uv`]): position, normals and ∂p/∂u, which orients
+    /// the shading frame, are the same.
+    #[inline]
+    pub fn surface_point_without_uv(&self, p: Vec3) -> SurfacePoint {
+        self.surface_frame(p).0
+    }
+
+    /// Position, normals and ∂p/∂u at a point near the sphere (uv and ∂p/∂v zero), and the
+    /// unit direction from the centre in the object frame.
+    #[inline(always)]
+    fn surface_frame(&self, p: Vec3) -> (SurfacePoint, Vec3) {
+        let world = (p - self.center).normalize_or(Vec3::Z);
+        let p = self.center + world * self.radius;
+        let local = self.rotation.transpose() * world;
+        let n = if self.flip_normals { -world } else { world };
+        // Mitsuba's sphere: u = φ/2π around z, so ∂p/∂u = 2πr(−y, x, 0).
+        let dpdu = self.rotation * Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI * self.radius);
+        let sp = SurfacePoint {
             p,
             n,
             ns: n,
-            uv,
+            uv: Vec2::ZERO,
             dpdu,
-            dpdv,
-        }
+            dpdv: Vec3::ZERO,
+        };
+        (sp, local)
     }
 
     /// Surface area.
