@@ -17,7 +17,7 @@ use crate::medium::Medium;
 use crate::nested::NestedInterfaces;
 use crate::sampling::Distribution1D;
 use crate::shape::{Geometry, Shape};
-use crate::spectrum::SampledWavelengths;
+use crate::spectrum::{SampledSpectrum, SampledWavelengths};
 use crate::texture::ShadingContext;
 use accel::{shape_prims, transformed_bounds, Accel, Prim, INSTANCE, NO_PRIM};
 use glam::{Vec2, Vec3};
@@ -515,6 +515,42 @@ impl Scene {
         let mut s = self.lights[i].sample(&self.shapes, self.sphere, r, u, wl)?;
         s.pdf *= pmf;
         Some((i as u32, s))
+    }
+
+    /// [`Self::sample_light`] that leaves an area light's or constant environment's spectrum
+    /// unevaluated (`value` zero) until [`Self::light_sample_value`] asks for it: about half
+    /// of a path's light samples end unused (facing away from the BSDF's lobes, or blocked),
+    /// and an RGB illuminant's spectrum is the dearest part of a light sample.
+    #[inline]
+    pub fn sample_light_deferred(
+        &self,
+        r: Vec3,
+        u_select: f32,
+        u: Vec2,
+        wl: &SampledWavelengths,
+    ) -> Option<(u32, LightSample)> {
+        if self.lights.is_empty() {
+            return None;
+        }
+        let (i, pmf) = self.light_distribution.sample_discrete(u_select);
+        let mut s = self.lights[i].sample_deferred(&self.shapes, self.sphere, r, u, wl)?;
+        s.pdf *= pmf;
+        Some((i as u32, s))
+    }
+
+    /// The `value` of a light sample of light `i` from [`Self::sample_light_deferred`]: the
+    /// same as [`Self::sample_light`] gives.
+    #[inline]
+    pub fn light_sample_value(
+        &self,
+        i: u32,
+        s: &LightSample,
+        wl: &SampledWavelengths,
+    ) -> SampledSpectrum {
+        match self.lights[i as usize].uniform_radiance() {
+            Some(radiance) => radiance.sample(wl),
+            None => s.value,
+        }
     }
 
     /// Probability of choosing light `i`.

@@ -351,3 +351,60 @@ fn path_depth_two_agrees_with_direct() {
     let c = render(&scene, &settings, &|_, _| {}).0.develop().mean();
     assert!(c[0] > ma[0] * 1.02);
 }
+
+/// A deferred light sample (`Scene::sample_light_deferred`, its spectrum from
+/// `Scene::light_sample_value`) is the sample `Scene::sample_light` gives, bit for bit, for
+/// area, constant and point lights; and only the lights with one spectrum defer it.
+#[test]
+fn deferred_light_samples_match_sample_light() {
+    let scene = Scene::new(
+        vec![
+            plane(5.0, 0),
+            sphere_shape(Vec3::new(2.0, 1.0, 4.0), 0.6, 1, Some(0)),
+        ],
+        vec![diffuse(0.7), diffuse(0.0)],
+        vec![
+            Light::Area {
+                shape: 1,
+                radiance: Spectrum::rgb_illuminant([8.0, 8.0, 6.0]).unwrap(),
+            },
+            Light::Constant {
+                radiance: Spectrum::rgb_illuminant([0.2, 0.3, 0.4]).unwrap(),
+            },
+            Light::Point {
+                position: Vec3::new(-1.0, 0.5, 3.0),
+                intensity: Spectrum::D65 { scale: 5.0 },
+            },
+        ],
+    )
+    .unwrap();
+    let mut rng = turbid_render::sampler::Pcg32::new(5, 9);
+    let mut seen = [0u32; 3];
+    for _ in 0..3000 {
+        let r = Vec3::new(
+            4.0 * rng.uniform() - 2.0,
+            4.0 * rng.uniform() - 2.0,
+            2.0 * rng.uniform(),
+        );
+        let (u_select, u) = (rng.uniform(), glam::Vec2::new(rng.uniform(), rng.uniform()));
+        let wl = SampledWavelengths::sample_visible(rng.uniform());
+        let full = scene.sample_light(r, u_select, u, &wl);
+        let deferred = scene.sample_light_deferred(r, u_select, u, &wl);
+        let (Some((i, a)), Some((j, b))) = (full, deferred) else {
+            assert_eq!(full.is_none(), deferred.is_none());
+            continue;
+        };
+        assert_eq!(i, j);
+        seen[i as usize] += 1;
+        assert_eq!(a.wi, b.wi);
+        assert_eq!(a.dist.to_bits(), b.dist.to_bits());
+        assert_eq!(a.pdf.to_bits(), b.pdf.to_bits());
+        assert_eq!(a.delta, b.delta);
+        let value = scene.light_sample_value(j, &b, &wl);
+        assert_eq!(a.value.0.map(f32::to_bits), value.0.map(f32::to_bits));
+        assert!(!a.value.is_black());
+        // The point light's intensity / d² cannot be deferred; the others are left zero.
+        assert_eq!(b.value.is_black(), i != 2, "light {i}");
+    }
+    assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
+}

@@ -46,26 +46,23 @@ pub(super) fn li(
         let u_rr = sampler.next_1d();
         // Next-event estimation's light sample, then the BSDF sampled and evaluated towards
         // it at once (a Lambertian reads its reflectance once for both).
+        // The light's spectrum is evaluated only for a sample that contributes.
         let light = if bsdf.is_smooth() {
-            scene.sample_light(si.sp.p, u_light, u_pos, wl)
+            scene.sample_light_deferred(si.sp.p, u_light, u_pos, wl)
         } else {
             None
         };
         let wi_light = light.as_ref().map(|(_, ls)| si.frame.to_local(ls.wi));
         let (bs, f) =
             bsdf.sample_and_eval(wo, u_lobe, u_dir, wi_light, wl, TransportMode::Radiance);
-        if let (Some((_, ls)), Some(wi)) = (light, wi_light) {
-            if ls.pdf > 0.0
-                && !f.is_black()
-                && !ls.value.is_black()
-                && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist))
-            {
+        if let (Some((li, ls)), Some(wi)) = (light, wi_light) {
+            if ls.pdf > 0.0 && !f.is_black() && !scene.occluded(&si.spawn_ray_to(ls.wi, ls.dist)) {
                 let w = if ls.delta {
                     1.0
                 } else {
                     power_heuristic(ls.pdf, bsdf.pdf(wo, wi, wl, TransportMode::Radiance))
                 };
-                l += throughput * f * ls.value * (w / ls.pdf);
+                l += throughput * f * scene.light_sample_value(li, &ls, wl) * (w / ls.pdf);
             }
         }
 

@@ -344,8 +344,36 @@ impl Light {
         u: Vec2,
         wl: &SampledWavelengths,
     ) -> Option<LightSample> {
+        let mut s = self.sample_deferred(shapes, sphere, r, u, wl)?;
+        if let Some(radiance) = self.uniform_radiance() {
+            s.value = radiance.sample(wl);
+        }
+        Some(s)
+    }
+
+    /// The one spectrum an area light or a constant environment emits, whatever the point
+    /// and direction; `None` for the other lights.
+    #[inline]
+    pub fn uniform_radiance(&self) -> Option<&Spectrum> {
         match self {
-            Light::Area { shape, radiance } => {
+            Light::Area { radiance, .. } | Light::Constant { radiance } => Some(radiance),
+            _ => None,
+        }
+    }
+
+    /// [`Self::sample`] without evaluating the spectrum of a light that emits one spectrum
+    /// everywhere ([`Self::uniform_radiance`]: area lights, constant environments): their
+    /// `value` is left zero, for the caller to fill in once the sample has proved useful.
+    pub fn sample_deferred(
+        &self,
+        shapes: &[Shape],
+        sphere: SceneSphere,
+        r: Vec3,
+        u: Vec2,
+        wl: &SampledWavelengths,
+    ) -> Option<LightSample> {
+        match self {
+            Light::Area { shape, .. } => {
                 let ShapeSample { p, n, pdf, dist } = shapes[*shape as usize].sample_from(r, u)?;
                 let w = p - r;
                 // The light faces away (tested on w, not on w / dist, so as not to wait for it).
@@ -356,7 +384,7 @@ impl Light {
                 Some(LightSample {
                     wi,
                     dist,
-                    value: radiance.sample(wl),
+                    value: SampledSpectrum::zero(),
                     pdf,
                     delta: false,
                 })
@@ -416,12 +444,12 @@ impl Light {
                 pdf: 1.0,
                 delta: true,
             }),
-            Light::Constant { radiance } => {
+            Light::Constant { .. } => {
                 let wi = uniform_sphere(u);
                 Some(LightSample {
                     wi,
                     dist: f32::INFINITY,
-                    value: radiance.sample(wl),
+                    value: SampledSpectrum::zero(),
                     pdf: UNIFORM_SPHERE_PDF,
                     delta: false,
                 })
