@@ -508,13 +508,9 @@ impl Scene {
         u: Vec2,
         wl: &SampledWavelengths,
     ) -> Option<(u32, LightSample)> {
-        if self.lights.is_empty() {
-            return None;
-        }
-        let (i, pmf) = self.light_distribution.sample_discrete(u_select);
-        let mut s = self.lights[i].sample(&self.shapes, self.sphere, r, u, wl)?;
-        s.pdf *= pmf;
-        Some((i as u32, s))
+        let (i, mut s) = self.sample_light_deferred(r, u_select, u, wl)?;
+        s.value = self.light_sample_value(i, &s, wl);
+        Some((i, s))
     }
 
     /// [`Self::sample_light`] that leaves an area light's or constant environment's spectrum
