@@ -278,17 +278,15 @@ impl Block {
             }
             return;
         }
-        self.put_wide(IVec2::new(x0, y0), IVec2::new(x1, y1), p, value, filter);
-    }
-
-    /// [`Block::put`] of a sample that touches more than one pixel, `first` to `last`
-    /// (inclusive, block coordinates), out of line.
-    #[inline(never)]
-    fn put_wide(&mut self, first: IVec2, last: IVec2, p: Vec2, value: Vec4, filter: &Filter) {
-        let [x0, y0] = first.to_array();
-        let [x1, y1] = last.to_array();
         let first = UVec2::new(x0 as u32, y0 as u32);
         let n = UVec2::new((x1 - x0 + 1) as u32, (y1 - y0 + 1) as u32);
+        self.put_wide(first, n, p, value, filter);
+    }
+
+    /// [`Block::put`] of a sample that touches more than one pixel (`n` from `first`, block
+    /// coordinates), out of line.
+    #[inline(never)]
+    fn put_wide(&mut self, first: UVec2, n: UVec2, p: Vec2, value: Vec4, filter: &Filter) {
         // Weight arrays just long enough: 1–2 pixels per axis for the box, 4 for the Gaussian,
         // Mitchell and Catmull–Rom, 6 for Lanczos.
         match n.max_element() {

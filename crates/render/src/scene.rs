@@ -543,10 +543,7 @@ impl Scene {
         s: &LightSample,
         wl: &SampledWavelengths,
     ) -> SampledSpectrum {
-        match self.lights[i as usize].uniform_radiance() {
-            Some(radiance) => radiance.sample(wl),
-            None => s.value,
-        }
+        self.lights[i as usize].sample_value(s, wl)
     }
 
     /// Probability of choosing light `i`.

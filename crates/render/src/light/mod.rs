@@ -345,10 +345,18 @@ impl Light {
         wl: &SampledWavelengths,
     ) -> Option<LightSample> {
         let mut s = self.sample_deferred(shapes, sphere, r, u, wl)?;
-        if let Some(radiance) = self.uniform_radiance() {
-            s.value = radiance.sample(wl);
-        }
+        s.value = self.sample_value(&s, wl);
         Some(s)
+    }
+
+    /// The `value` of a sample `s` of this light from [`Self::sample_deferred`]: what
+    /// [`Self::sample`] gives.
+    #[inline]
+    pub fn sample_value(&self, s: &LightSample, wl: &SampledWavelengths) -> SampledSpectrum {
+        match self.uniform_radiance() {
+            Some(radiance) => radiance.sample(wl),
+            None => s.value,
+        }
     }
 
     /// The one spectrum an area light or a constant environment emits, whatever the point
