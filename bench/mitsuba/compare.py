@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Peer comparison of turbid against Mitsuba 3 (issue 2: "Agreement with Mitsuba 3" and "Speed").
 
-For every scene in tests/scenes/ (default: cbox, bunny, spheres, glass, metal) this script
+For every scene in tests/scenes/ (default: cbox, bunny, spheres, glass, metal, roughgold) this
+script
 
   1. renders it with Mitsuba 3 `scalar_spectral` at --spp with seeds 0 and 1 (the reference and
      its noise estimate) and, unless --no-llvm, with `llvm_ad_spectral` (seeds 0 and 1, plus a
@@ -73,7 +74,7 @@ except ImportError:
 
 REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SCENE_DIR = os.path.join(REPO, "tests", "scenes")
-DEFAULT_SCENES = ["cbox", "bunny", "spheres", "glass", "metal"]
+DEFAULT_SCENES = ["cbox", "bunny", "spheres", "glass", "metal", "roughgold"]
 BLOCK = 4
 
 

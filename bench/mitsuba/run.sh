@@ -2,7 +2,8 @@
 # Mitsuba 3 peer comparison for turbid (issue 2). Run from anywhere:
 #     bench/mitsuba/run.sh [scene ...] [--spp N] [--threads N] [--repeat R] [--rounds K] [--no-llvm]
 #                          [--mitsuba-only] [--turbid BINARY]
-# Scenes are tests/scenes/<name>.xml (default: cbox bunny spheres); results in bench/out/.
+# Scenes are tests/scenes/<name>.xml (default: cbox bunny spheres glass metal roughgold);
+# results in bench/out/.
 #
 # What it sets up (idempotently; each step is skipped when already satisfied):
 #   1. Python packages `mitsuba` (3.x, gives scalar_spectral and llvm_ad_spectral) and `numpy`:
