@@ -526,28 +526,33 @@ fn merge_builds_its_shapes_as_if_declared_in_the_scene() {
 #[test]
 fn comparison_scenes_build() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/scenes");
-    let mut names = Vec::new();
+    let mut scenes = Vec::new();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "xml") {
             let loaded = turbid_scene::build::load_scene(&path, &[], &BuildOptions::default())
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(loaded.warnings.is_empty(), "{}", path.display());
-            names.push(path.file_stem().unwrap().to_string_lossy().into_owned());
+            let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+            scenes.push((name, loaded));
         }
     }
-    for want in ["cbox", "bunny", "glass", "metal", "roughgold"] {
-        assert!(names.iter().any(|n| n == want), "{want}.xml is missing");
+    let find = |want: &str| {
+        scenes
+            .iter()
+            .find(|(n, _)| n == want)
+            .map(|(_, s)| s)
+            .unwrap_or_else(|| panic!("{want}.xml is missing"))
+    };
+    for want in ["cbox", "bunny", "glass", "metal"] {
+        find(want);
     }
-    let rough =
-        turbid_scene::build::load_scene(&dir.join("roughgold.xml"), &[], &BuildOptions::default())
-            .unwrap();
+    let rough = &find("roughgold").scene;
     let mesh_bsdfs: Vec<&Bsdf> = rough
-        .scene
         .shapes
         .iter()
         .filter(|s| s.primitive_count() > 1000)
-        .map(|s| &rough.scene.bsdfs[s.bsdf as usize])
+        .map(|s| &rough.bsdfs[s.bsdf as usize])
         .collect();
     assert_eq!(mesh_bsdfs.len(), 1, "one bunny");
     assert!(
