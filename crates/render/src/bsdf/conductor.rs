@@ -292,6 +292,59 @@ impl RoughConductor {
         })
     }
 
+    /// [`Self::sample`], and [`Self::eval`] towards `wi`, at once: the microfacet distribution
+    /// and the spectra of η, k and the specular reflectance are looked up once for both (gold's
+    /// n and k are tables of a hundred nodes). The same values as the two calls.
+    pub fn sample_and_eval(
+        &self,
+        ctx: &ShadingContext,
+        wo: Vec3,
+        u2: Vec2,
+        wi: Option<Vec3>,
+        wl: &SampledWavelengths,
+    ) -> (Option<BsdfSample>, SampledSpectrum) {
+        if wo.z <= 0.0 {
+            return (None, SampledSpectrum::zero());
+        }
+        let md = &self.distribution_at(ctx);
+        let (eta, k) = (self.eta.sample(ctx, wl), self.k.sample(ctx, wl));
+        let specular = self.specular_reflectance.sample(ctx, wl);
+        let fresnel = |cos_theta: f32| fresnel_conductor_spectrum(cos_theta, eta, k) * specular;
+        // As `eval`.
+        let f = match wi {
+            Some(wi) if wi.z > 0.0 => {
+                let m = (wo + wi).normalize();
+                let d = md.d(m);
+                if d == 0.0 {
+                    SampledSpectrum::zero()
+                } else {
+                    fresnel(wo.dot(m)) * (d * md.g(wo, wi, m) / (4.0 * wo.z))
+                }
+            }
+            _ => SampledSpectrum::zero(),
+        };
+        // As `sample`.
+        let (m, pm) = md.sample(wo, u2, self.sample_visible);
+        let wi = reflect_about(wo, m);
+        if pm == 0.0 || wi.z <= 0.0 || wo.dot(m) <= 0.0 {
+            return (None, f);
+        }
+        let w = if self.sample_visible {
+            md.g1(wi, m)
+        } else {
+            md.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
+        };
+        let s = BsdfSample {
+            wi,
+            weight: fresnel(wo.dot(m)) * w,
+            pdf: pm / (4.0 * wi.dot(m)),
+            delta: false,
+            eta: 1.0,
+            transmission: false,
+        };
+        (Some(s), f)
+    }
+
     /// True: a glossy lobe.
     pub fn has_smooth_lobe(&self) -> bool {
         true

@@ -437,6 +437,7 @@ impl Bsdf {
                 (s, f)
             }
             Bsdf::TwoSided(b) => b.sample_and_eval(ctx, wo, u1, u2, wi, wl, mode),
+            Bsdf::RoughConductor(b) => b.sample_and_eval(ctx, wo, u2, wi, wl),
             _ => {
                 let s = self.sample(ctx, wo, u1, u2, wl, mode);
                 let f = wi.map_or(SampledSpectrum::zero(), |wi| {

@@ -379,8 +379,8 @@ fn perturbed_sampling_matches_pdf() {
 }
 
 /// `sample_and_eval` returns what `sample` and `eval` return, bit for bit, for the BSDFs it
-/// handles itself (Lambertian, also two-sided and textured) and for those it passes on; from
-/// both sides of the surface, with and without a light direction.
+/// handles itself (Lambertian, also two-sided and textured; rough conductors) and for those it
+/// passes on; from both sides of the surface, with and without a light direction.
 #[test]
 fn sample_and_eval_is_sample_then_eval() {
     let textured = Bsdf::Diffuse {
@@ -393,6 +393,15 @@ fn sample_and_eval_is_sample_then_eval() {
         textured,
         rough_metal(0.3),
         Bsdf::TwoSided(Box::new(rough_metal(0.2))),
+        // Anisotropic Beckmann, sampled from D cos θm rather than the visible normals, with a
+        // textured specular reflectance.
+        Bsdf::RoughConductor(RoughConductor::new(
+            MicrofacetDistribution::new(MicrofacetType::Beckmann, 0.1, 0.4),
+            c(0.3),
+            c(2.5),
+            grey_bitmap([0.2, 0.8, 0.5, 1.0]),
+            false,
+        )),
         glass(),
         blends().remove(0),
     ];
