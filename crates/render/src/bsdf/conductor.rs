@@ -294,7 +294,7 @@ impl RoughConductor {
 
     /// [`Self::sample`], and [`Self::eval`] towards `wi`, at once: the microfacet distribution
     /// and the spectra of η, k and the specular reflectance are looked up once for both (gold's
-    /// n and k are tables of a hundred nodes). The same values as the two calls.
+    /// n and k are tables of 56 nodes each). The same values as the two calls.
     pub fn sample_and_eval(
         &self,
         ctx: &ShadingContext,
