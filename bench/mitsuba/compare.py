@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Peer comparison of turbid against Mitsuba 3 (issue 2: "Agreement with Mitsuba 3" and "Speed").
 
-For every scene in tests/scenes/ (default: cbox, bunny, spheres, glass, metal, roughgold) this
-script
+For every scene in tests/scenes/ (default: cbox, bunny, spheres, glass, metal, roughgold)
+this script
 
   1. renders it with Mitsuba 3 `scalar_spectral` at --spp with seeds 0 and 1 (the reference and
      its noise estimate) and, unless --no-llvm, with `llvm_ad_spectral` (seeds 0 and 1, plus a

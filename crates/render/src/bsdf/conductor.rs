@@ -197,20 +197,17 @@ impl RoughConductor {
         self.distribution.at(self.alpha_textures.as_deref(), ctx)
     }
 
-    fn fresnel(
-        &self,
-        ctx: &ShadingContext,
-        cos_theta: f32,
-        wl: &SampledWavelengths,
-    ) -> SampledSpectrum {
-        conductor_reflectance(
-            ctx,
-            cos_theta,
-            wl,
-            &self.eta,
-            &self.k,
-            &self.specular_reflectance,
-        )
+    /// What the BSDF reads at the hit: the distribution and the spectra of η, k and the
+    /// specular reflectance.
+    #[inline(always)]
+    fn at(&self, ctx: &ShadingContext, wl: &SampledWavelengths) -> RoughConductorAt {
+        RoughConductorAt {
+            md: self.distribution_at(ctx),
+            eta: self.eta.sample(ctx, wl),
+            k: self.k.sample(ctx, wl),
+            specular: self.specular_reflectance.sample(ctx, wl),
+            sample_visible: self.sample_visible,
+        }
     }
 
     /// f(wo, wi)·cos θi = F D G / (4 cos θo).
@@ -225,15 +222,7 @@ impl RoughConductor {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return SampledSpectrum::zero();
         }
-        let md = self.distribution_at(ctx);
-        let m = (wo + wi).normalize();
-        let d = md.d(m);
-        if d == 0.0 {
-            return SampledSpectrum::zero();
-        }
-        let g = md.g(wo, wi, m);
-        // Cook–Torrance / Walter et al. 2007, eq. 20, times cos θi.
-        self.fresnel(ctx, wo.dot(m), wl) * (d * g / (4.0 * wo.z))
+        self.at(ctx, wl).eval(wo, wi)
     }
 
     /// Solid-angle density of [`Self::sample`]: p(m) / (4 wi·m) (Walter et al., eq. 14).
@@ -268,7 +257,71 @@ impl RoughConductor {
         if wo.z <= 0.0 {
             return None;
         }
-        let md = &self.distribution_at(ctx);
+        self.at(ctx, wl).sample(wo, u2)
+    }
+
+    /// [`Self::sample`], and [`Self::eval`] towards `wi`, at once: what the BSDF reads at the
+    /// hit (the distribution, and gold's 56-node tables of n and k, say) is looked up once for
+    /// both. The same values as the two calls.
+    pub fn sample_and_eval(
+        &self,
+        ctx: &ShadingContext,
+        wo: Vec3,
+        u2: Vec2,
+        wi: Option<Vec3>,
+        wl: &SampledWavelengths,
+    ) -> (Option<BsdfSample>, SampledSpectrum) {
+        if wo.z <= 0.0 {
+            return (None, SampledSpectrum::zero());
+        }
+        let at = self.at(ctx, wl);
+        let f = match wi {
+            Some(wi) if wi.z > 0.0 => at.eval(wo, wi),
+            _ => SampledSpectrum::zero(),
+        };
+        (at.sample(wo, u2), f)
+    }
+
+    /// True: a glossy lobe.
+    pub fn has_smooth_lobe(&self) -> bool {
+        true
+    }
+}
+
+/// A [`RoughConductor`] with what it reads at one hit looked up, for wo and wi above the surface.
+struct RoughConductorAt {
+    md: MicrofacetDistribution,
+    eta: SampledSpectrum,
+    k: SampledSpectrum,
+    specular: SampledSpectrum,
+    sample_visible: bool,
+}
+
+impl RoughConductorAt {
+    /// F(cos θ; η + ik) · specular reflectance.
+    #[inline(always)]
+    fn fresnel(&self, cos_theta: f32) -> SampledSpectrum {
+        fresnel_conductor_spectrum(cos_theta, self.eta, self.k) * self.specular
+    }
+
+    /// f(wo, wi)·cos θi = F D G / (4 cos θo).
+    #[inline(always)]
+    fn eval(&self, wo: Vec3, wi: Vec3) -> SampledSpectrum {
+        let md = &self.md;
+        let m = (wo + wi).normalize();
+        let d = md.d(m);
+        if d == 0.0 {
+            return SampledSpectrum::zero();
+        }
+        let g = md.g(wo, wi, m);
+        // Cook–Torrance / Walter et al. 2007, eq. 20, times cos θi.
+        self.fresnel(wo.dot(m)) * (d * g / (4.0 * wo.z))
+    }
+
+    /// A micro-normal sampled (visible from wo, or from D cos θm) and wo reflected about it.
+    #[inline(always)]
+    fn sample(&self, wo: Vec3, u2: Vec2) -> Option<BsdfSample> {
+        let md = &self.md;
         let (m, pm) = md.sample(wo, u2, self.sample_visible);
         let wi = reflect_about(wo, m);
         if pm == 0.0 || wi.z <= 0.0 || wo.dot(m) <= 0.0 {
@@ -281,73 +334,14 @@ impl RoughConductor {
         } else {
             md.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
         };
-        let weight = self.fresnel(ctx, wo.dot(m), wl) * w;
         Some(BsdfSample {
             wi,
-            weight,
+            weight: self.fresnel(wo.dot(m)) * w,
             pdf: pm / (4.0 * wi.dot(m)),
             delta: false,
             eta: 1.0,
             transmission: false,
         })
-    }
-
-    /// [`Self::sample`], and [`Self::eval`] towards `wi`, at once: the microfacet distribution
-    /// and the spectra of η, k and the specular reflectance are looked up once for both (gold's
-    /// n and k are tables of 56 nodes each). The same values as the two calls.
-    pub fn sample_and_eval(
-        &self,
-        ctx: &ShadingContext,
-        wo: Vec3,
-        u2: Vec2,
-        wi: Option<Vec3>,
-        wl: &SampledWavelengths,
-    ) -> (Option<BsdfSample>, SampledSpectrum) {
-        if wo.z <= 0.0 {
-            return (None, SampledSpectrum::zero());
-        }
-        let md = &self.distribution_at(ctx);
-        let (eta, k) = (self.eta.sample(ctx, wl), self.k.sample(ctx, wl));
-        let specular = self.specular_reflectance.sample(ctx, wl);
-        let fresnel = |cos_theta: f32| fresnel_conductor_spectrum(cos_theta, eta, k) * specular;
-        // As `eval`.
-        let f = match wi {
-            Some(wi) if wi.z > 0.0 => {
-                let m = (wo + wi).normalize();
-                let d = md.d(m);
-                if d == 0.0 {
-                    SampledSpectrum::zero()
-                } else {
-                    fresnel(wo.dot(m)) * (d * md.g(wo, wi, m) / (4.0 * wo.z))
-                }
-            }
-            _ => SampledSpectrum::zero(),
-        };
-        // As `sample`.
-        let (m, pm) = md.sample(wo, u2, self.sample_visible);
-        let wi = reflect_about(wo, m);
-        if pm == 0.0 || wi.z <= 0.0 || wo.dot(m) <= 0.0 {
-            return (None, f);
-        }
-        let w = if self.sample_visible {
-            md.g1(wi, m)
-        } else {
-            md.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
-        };
-        let s = BsdfSample {
-            wi,
-            weight: fresnel(wo.dot(m)) * w,
-            pdf: pm / (4.0 * wi.dot(m)),
-            delta: false,
-            eta: 1.0,
-            transmission: false,
-        };
-        (Some(s), f)
-    }
-
-    /// True: a glossy lobe.
-    pub fn has_smooth_lobe(&self) -> bool {
-        true
     }
 }
 
